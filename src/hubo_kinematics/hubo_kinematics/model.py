@@ -1,0 +1,205 @@
+"""The HUBO FX-1 robot model: DH table, joint limits, link inertias, read from one YAML file.
+
+Every package of the suite calls :func:`load_model`; the numbers live only in
+``config/hubo_fx1.yaml`` (installed to ``share/hubo_kinematics/config/``). Pure Python and numpy:
+no ROS import, so the cores can be used and tested without a ROS installation.
+
+Conventions: lengths [m], angles [rad], masses [kg], inertias [kg m^2]. Joint vectors are in DH
+order (hip_yaw, hip_roll, hip_pitch, knee_pitch, ankle_pitch, ankle_roll). Frame ``dh_base`` is the
+report's frame 0 (x left, y backward, z up); ``base_link`` is REP 103 (x forward, y left, z up).
+"""
+
+from dataclasses import dataclass
+import functools
+import os
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+MODEL_FILE_ENV = 'HUBO_MODEL_FILE'
+MODEL_FILE_NAME = 'hubo_fx1.yaml'
+LEG_NAMES = ('left', 'right')
+FRAME_BASE_LINK = 'base_link'
+FRAME_DH_BASE = 'dh_base'
+
+
+class ModelError(ValueError):
+    """The model file is missing or inconsistent."""
+
+
+@dataclass(frozen=True)
+class LegModel:
+    """One leg: modified-DH rows 1..7 (row 7 = fixed foot tip), limits and link inertias.
+
+    Arrays of length 7 are indexed by DH row i-1 and hold alpha_{i-1} [rad], a_{i-1} [m], d_i [m]
+    and theta_offset_i [rad]. Arrays of length 6 belong to the six actuated joints.
+    """
+
+    name: str
+    joint_names: tuple
+    alpha: np.ndarray
+    a: np.ndarray
+    d: np.ndarray
+    theta_offset: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    link_mass: np.ndarray
+    link_com: np.ndarray
+    link_radius: np.ndarray
+    link_length: np.ndarray
+    link_axis: tuple
+
+    @property
+    def n_joints(self):
+        """Number of actuated joints (6)."""
+        return len(self.joint_names)
+
+    def within_limits(self, q, tol=0.0):
+        """Return True where every joint of ``q`` (..., 6) [rad] is inside [lower-tol, upper+tol]."""
+        q = np.asarray(q, dtype=float)
+        return np.all((q >= self.lower - tol) & (q <= self.upper + tol), axis=-1)
+
+    def link_inertia(self):
+        """Inertia tensors (6, 3, 3) [kg m^2] of the solid-cylinder links about their COM, link frame.
+
+        I_axis = m r^2 / 2 and I_perp = m (3 r^2 + h^2) / 12 (report section E, assumption 2).
+        """
+        inertia = np.zeros((self.n_joints, 3, 3))
+        for i, (m, r, h, axis) in enumerate(zip(self.link_mass, self.link_radius,
+                                               self.link_length, self.link_axis)):
+            k = 'xyz'.index(axis)
+            diag = np.full(3, m * (3.0 * r * r + h * h) / 12.0)
+            diag[k] = 0.5 * m * r * r
+            inertia[i] = np.diag(diag)
+        return inertia
+
+
+@dataclass(frozen=True)
+class RobotModel:
+    """Both legs plus the suite-wide constants of the model file."""
+
+    legs: dict
+    joint_names: tuple
+    R_base_link_dh_base: np.ndarray
+    p_base_link_dh_base: np.ndarray
+    gravity: float
+    vibration_plant: dict
+    named_poses: dict
+    source: Path
+
+    def leg(self, name):
+        """Return the :class:`LegModel` named ``'left'`` or ``'right'``; KeyError otherwise."""
+        try:
+            return self.legs[name]
+        except KeyError:
+            raise KeyError(f'unknown leg {name!r}: expected one of {", ".join(LEG_NAMES)}') from None
+
+    @property
+    def T_base_link_dh_base(self):
+        """Homogeneous transform (4, 4) mapping dh_base coordinates to base_link coordinates."""
+        T = np.eye(4)
+        T[:3, :3] = self.R_base_link_dh_base
+        T[:3, 3] = self.p_base_link_dh_base
+        return T
+
+
+def default_model_path():
+    """Locate the model file: $HUBO_MODEL_FILE, the source tree, then the installed share/."""
+    env = os.environ.get(MODEL_FILE_ENV)
+    if env:
+        return Path(env)
+    source_tree = Path(__file__).resolve().parents[1] / 'config' / MODEL_FILE_NAME
+    if source_tree.is_file():
+        return source_tree
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        return Path(get_package_share_directory('hubo_kinematics')) / 'config' / MODEL_FILE_NAME
+    except Exception as exc:  # noqa: B902 - any lookup failure means the same thing here
+        raise ModelError(
+            f'cannot find {MODEL_FILE_NAME}: set {MODEL_FILE_ENV} or install hubo_kinematics '
+            f'({exc})') from exc
+
+
+def rpy_to_matrix(roll, pitch, yaw):
+    """Rotation matrix Rz(yaw) Ry(pitch) Rx(roll) for fixed-axis roll, pitch, yaw [rad]."""
+    cr, sr = np.cos(roll), np.sin(roll)
+    cp, sp = np.cos(pitch), np.sin(pitch)
+    cy, sy = np.cos(yaw), np.sin(yaw)
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
+    ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+    rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    R = rz @ ry @ rx
+    # Exact multiples of 90 deg give exact matrices (no 6e-17 residue in the frame change).
+    return np.where(np.abs(R) < 1e-15, 0.0, R)
+
+
+def _build_leg(raw, name):
+    leg_raw = raw['legs'][name]
+    rows = raw['dh']
+    if len(rows) != 7 or not rows[-1].get('fixed', False):
+        raise ModelError('the DH table must have 7 rows, the last one the fixed foot tip')
+    joints = [row['joint'] for row in rows[:-1]]
+    sign = float(leg_raw['lateral_sign'])
+    alpha = np.deg2rad([float(row['alpha_deg']) for row in rows])
+    a = np.array([float(row['a']) * (sign if row.get('lateral') else 1.0) for row in rows])
+    d = np.array([float(row['d']) for row in rows])
+    offset = np.deg2rad([float(row['theta_offset_deg']) for row in rows])
+
+    limits = raw['joint_limits_deg']
+    mirror = set(limits.get('mirror_for_left', ()))
+    lower, upper = [], []
+    for joint in joints:
+        lo, hi = (float(v) for v in limits['right'][joint])
+        if name == 'left' and joint in mirror:
+            lo, hi = -hi, -lo
+        if not lo < hi:
+            raise ModelError(f'{name} {joint}: lower limit {lo} not below upper {hi}')
+        lower.append(lo)
+        upper.append(hi)
+
+    links = raw['links']
+    if [link['joint'] for link in links] != joints:
+        raise ModelError('links must list the six joints in DH order')
+    return LegModel(
+        name=name,
+        joint_names=tuple(leg_raw['prefix'] + j for j in joints),
+        alpha=alpha, a=a, d=d, theta_offset=offset,
+        lower=np.deg2rad(lower), upper=np.deg2rad(upper),
+        link_mass=np.array([float(link['mass']) for link in links]),
+        link_com=np.array([[float(c) for c in link['com']] for link in links]),
+        link_radius=np.array([float(link['radius']) for link in links]),
+        link_length=np.array([float(link['length']) for link in links]),
+        link_axis=tuple(link['axis'] for link in links),
+    )
+
+
+@functools.lru_cache(maxsize=8)
+def _load_cached(path):
+    with open(path, encoding='utf-8') as stream:
+        raw = yaml.safe_load(stream)
+    legs = {name: _build_leg(raw, name) for name in LEG_NAMES}
+    frame = raw['frames']['base_link_from_dh_base']
+    return RobotModel(
+        legs=legs,
+        joint_names=legs['left'].joint_names + legs['right'].joint_names,
+        R_base_link_dh_base=rpy_to_matrix(*np.deg2rad(frame['rpy_deg'])),
+        p_base_link_dh_base=np.array(frame['xyz'], dtype=float),
+        gravity=float(raw['gravity']),
+        vibration_plant={axis: {k: float(v) for k, v in coeffs.items()}
+                         for axis, coeffs in raw['vibration_plant'].items()},
+        named_poses={k: np.array(v, dtype=float) for k, v in raw['named_poses'].items()},
+        source=Path(path),
+    )
+
+
+def load_model(path=None):
+    """Load (and cache) the robot model from ``path`` or :func:`default_model_path`.
+
+    >>> model = load_model()
+    >>> model.joint_names[:2]
+    ('l_hip_yaw', 'l_hip_roll')
+    >>> round(float(model.leg('right').a[0]), 3)
+    -0.125
+    """
+    return _load_cached(str(Path(path) if path else default_model_path()))

@@ -1,0 +1,78 @@
+"""ROS 2 plumbing shared by every node of the suite: QoS profiles, message helpers, main loop.
+
+This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
+"""
+
+import signal
+
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+# Streams (/joint_states, torques, vibration): reliable with a deep queue, so that the 12-22 ms
+# scheduler stalls of a small VM become latency instead of losses.
+STREAM_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                        history=HistoryPolicy.KEEP_LAST)
+# One-shot plans (/hubo/trajectory, /hubo/trajectory_torques): late subscribers get the last one.
+PLAN_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                      history=HistoryPolicy.KEEP_LAST,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+SPIN_PERIOD_S = 0.2
+
+
+def seconds_to_duration(t, duration_type):
+    """Fill a builtin_interfaces Duration-like ``duration_type`` from ``t`` [s] (t >= 0)."""
+    sec = int(np.floor(t))
+    nanosec = int(round((t - sec) * 1e9))
+    if nanosec >= 1_000_000_000:
+        sec, nanosec = sec + 1, nanosec - 1_000_000_000
+    return duration_type(sec=sec, nanosec=nanosec)
+
+
+def duration_to_seconds(duration):
+    """Seconds [s] of a builtin_interfaces Duration or Time."""
+    return duration.sec + duration.nanosec * 1e-9
+
+
+def all_finite(values):
+    """True when every value of the sequence is a finite float."""
+    return bool(np.all(np.isfinite(np.asarray(values, dtype=float))))
+
+
+def spin_until_shutdown(node, executor=None):
+    """Spin ``node`` until SIGINT/SIGTERM, then destroy it and shut rclpy down cleanly.
+
+    Uses a loop of ``spin_once`` with a finite timeout: a bare ``rclpy.spin`` was seen to hang
+    in ``wait_set.wait`` on SIGTERM from a non-interactive shell, and the EventsExecutor of this
+    rclpy busy-loops without a timeout.
+    """
+    def _on_sigterm(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, _on_sigterm)
+    if executor is None:
+        executor = rclpy.executors.SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=SPIN_PERIOD_S)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.try_shutdown()
+
+
+def run_node(node_factory, args=None, executor_factory=None):
+    """Console-script body: init rclpy, build the node, spin until shutdown."""
+    rclpy.init(args=args)
+    try:
+        node = node_factory()
+    except Exception:
+        rclpy.try_shutdown()
+        raise
+    spin_until_shutdown(node, executor_factory() if executor_factory else None)

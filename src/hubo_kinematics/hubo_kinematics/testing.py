@@ -1,0 +1,80 @@
+"""Helpers for the suite's ROS integration tests: isolated DDS domains and node subprocesses.
+
+Every test run keeps DDS discovery on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) and
+uses its own ROS_DOMAIN_ID, so parallel test runs never see each other.
+"""
+
+import contextlib
+import importlib
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+
+def isolate_ros_domain(domain_id):
+    """Set the environment of this process (and its children) to a private, local DDS domain.
+
+    Call before ``rclpy.init``. An externally set ``HUBO_TEST_DOMAIN_OFFSET`` shifts every id, so
+    two whole test runs on one machine can be kept apart too.
+    """
+    offset = int(os.environ.get('HUBO_TEST_DOMAIN_OFFSET', '0'))
+    os.environ['ROS_DOMAIN_ID'] = str(int(domain_id) + offset)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ.pop('ROS_STATIC_PEERS', None)
+    return int(os.environ['ROS_DOMAIN_ID'])
+
+
+def child_env(module, extra_env=None):
+    """Environment for a subprocess running ``module``: the same code as the test imports.
+
+    Prepends the directory that holds the module's top-level package to PYTHONPATH, so a test
+    run from the source tree starts the source version of the node, not a stale installed one.
+    """
+    env = dict(os.environ)
+    top = importlib.import_module(module.split('.')[0])
+    root = str(Path(top.__file__).resolve().parents[1])
+    env['PYTHONPATH'] = os.pathsep.join(p for p in (root, env.get('PYTHONPATH', '')) if p)
+    env['PYTHONUNBUFFERED'] = '1'
+    env.update(extra_env or {})
+    return env
+
+
+@contextlib.contextmanager
+def node_process(module, ros_args=(), extra_env=None, stop_timeout=10.0):
+    """Run ``python -m module --ros-args ...`` for the duration of the ``with`` block.
+
+    Yields the Popen object (stdout and stderr merged, text). On exit sends SIGTERM, waits
+    ``stop_timeout`` seconds, then SIGKILL. The output is available as ``proc.output`` afterwards.
+    """
+    cmd = [sys.executable, '-m', module]
+    if ros_args:
+        cmd += ['--ros-args', *ros_args]
+    proc = subprocess.Popen(cmd, env=child_env(module, extra_env), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    try:
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGTERM)
+        try:
+            out, _ = proc.communicate(timeout=stop_timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            out, _ = proc.communicate()
+        proc.output = out
+
+
+def wait_for(predicate, timeout, spin=None, period=0.05):
+    """Poll ``predicate`` (after ``spin()``, if given) until it is true or ``timeout`` [s] passes."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if spin is not None:
+            spin()
+        if predicate():
+            return True
+        if spin is None:
+            time.sleep(period)
+    return bool(predicate())
