@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='hubo_ws maintainers',
     maintainer_email='maintainer@example.com',
-    description='Starts and supervises the hubo_ws nodes, records bags with rosbags, plots what was recorded.',
+    description=(
+        'Starts and supervises the hubo_ws nodes, records bags with rosbags, plots the bags.'),
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     tests_require=['pytest'],

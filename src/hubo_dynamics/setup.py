@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='hubo_ws maintainers',
     maintainer_email='maintainer@example.com',
-    description='Recursive Newton-Euler joint torques of the HUBO FX-1 legs along the published trajectory.',
+    description=(
+        'Recursive Newton-Euler joint torques of the HUBO FX-1 legs along the trajectory.'),
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     tests_require=['pytest'],

@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='hubo_ws maintainers',
     maintainer_email='maintainer@example.com',
-    description='Forward/inverse kinematics of the HUBO FX-1 legs (modified DH), served as ROS 2 services.',
+    description=(
+        'Forward and inverse kinematics of the HUBO FX-1 legs (modified DH), as ROS 2 services.'),
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     tests_require=['pytest'],

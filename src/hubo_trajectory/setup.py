@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='hubo_ws maintainers',
     maintainer_email='maintainer@example.com',
-    description='Hermite cubic joint trajectories, the six-pose gait and the motions stand/swing/kick/walk.',
+    description=(
+        'Hermite cubic joint trajectories, the six-pose gait, motions stand/swing/kick/walk.'),
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     tests_require=['pytest'],

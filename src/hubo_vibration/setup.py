@@ -17,7 +17,8 @@ setup(
     zip_safe=True,
     maintainer='hubo_ws maintainers',
     maintainer_email='maintainer@example.com',
-    description='Swing-leg hip vibration plant with a critically damped PD loop, simulated in real time.',
+    description=(
+        'Swing-leg hip vibration plant with a critically damped PD loop, simulated in real time.'),
     license='Apache-2.0',
     extras_require={'test': ['pytest']},
     tests_require=['pytest'],

@@ -1,4 +1,5 @@
-"""The HUBO FX-1 robot model: DH table, joint limits, link inertias, read from one YAML file.
+"""
+The HUBO FX-1 robot model: DH table, joint limits, link inertias, read from one YAML file.
 
 Every package of the suite calls :func:`load_model`; the numbers live only in
 ``config/hubo_fx1.yaml`` (installed to ``share/hubo_kinematics/config/``). Pure Python and numpy:
@@ -30,7 +31,8 @@ class ModelError(ValueError):
 
 @dataclass(frozen=True)
 class LegModel:
-    """One leg: modified-DH rows 1..7 (row 7 = fixed foot tip), limits and link inertias.
+    """
+    One leg: modified-DH rows 1..7 (row 7 = fixed foot tip), limits and link inertias.
 
     Arrays of length 7 are indexed by DH row i-1 and hold alpha_{i-1} [rad], a_{i-1} [m], d_i [m]
     and theta_offset_i [rad]. Arrays of length 6 belong to the six actuated joints.
@@ -52,22 +54,25 @@ class LegModel:
 
     @property
     def n_joints(self):
-        """Number of actuated joints (6)."""
+        """Return the number of actuated joints (6)."""
         return len(self.joint_names)
 
     def within_limits(self, q, tol=0.0):
-        """Return True where every joint of ``q`` (..., 6) [rad] is inside [lower-tol, upper+tol]."""
+        """Return True where all joints of ``q`` (..., 6) [rad] are in [lower-tol, upper+tol]."""
         q = np.asarray(q, dtype=float)
         return np.all((q >= self.lower - tol) & (q <= self.upper + tol), axis=-1)
 
     def link_inertia(self):
-        """Inertia tensors (6, 3, 3) [kg m^2] of the solid-cylinder links about their COM, link frame.
+        """
+        Return the link inertia tensors (6, 3, 3) [kg m^2] about each COM, in the link frame.
+
+        The links are solid cylinders along ``link_axis``.
 
         I_axis = m r^2 / 2 and I_perp = m (3 r^2 + h^2) / 12 (report section E, assumption 2).
         """
         inertia = np.zeros((self.n_joints, 3, 3))
-        for i, (m, r, h, axis) in enumerate(zip(self.link_mass, self.link_radius,
-                                               self.link_length, self.link_axis)):
+        cylinders = zip(self.link_mass, self.link_radius, self.link_length, self.link_axis)
+        for i, (m, r, h, axis) in enumerate(cylinders):
             k = 'xyz'.index(axis)
             diag = np.full(3, m * (3.0 * r * r + h * h) / 12.0)
             diag[k] = 0.5 * m * r * r
@@ -93,7 +98,8 @@ class RobotModel:
         try:
             return self.legs[name]
         except KeyError:
-            raise KeyError(f'unknown leg {name!r}: expected one of {", ".join(LEG_NAMES)}') from None
+            expected = ', '.join(LEG_NAMES)
+            raise KeyError(f'unknown leg {name!r}: expected one of {expected}') from None
 
     @property
     def T_base_link_dh_base(self):
@@ -194,7 +200,8 @@ def _load_cached(path):
 
 
 def load_model(path=None):
-    """Load (and cache) the robot model from ``path`` or :func:`default_model_path`.
+    """
+    Load (and cache) the robot model from ``path`` or :func:`default_model_path`.
 
     >>> model = load_model()
     >>> model.joint_names[:2]

@@ -1,4 +1,5 @@
-"""ROS 2 plumbing shared by every node of the suite: QoS profiles, message helpers, main loop.
+"""
+ROS 2 plumbing shared by every node of the suite: QoS profiles, message helpers, main loop.
 
 This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 """
@@ -37,12 +38,13 @@ def duration_to_seconds(duration):
 
 
 def all_finite(values):
-    """True when every value of the sequence is a finite float."""
+    """Return True when every value of the sequence is a finite float."""
     return bool(np.all(np.isfinite(np.asarray(values, dtype=float))))
 
 
 def spin_until_shutdown(node, executor=None):
-    """Spin ``node`` until SIGINT/SIGTERM, then destroy it and shut rclpy down cleanly.
+    """
+    Spin ``node`` until SIGINT/SIGTERM, then destroy it and shut rclpy down cleanly.
 
     Uses a loop of ``spin_once`` with a finite timeout: a bare ``rclpy.spin`` was seen to hang
     in ``wait_set.wait`` on SIGTERM from a non-interactive shell, and the EventsExecutor of this

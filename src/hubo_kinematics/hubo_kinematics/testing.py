@@ -1,4 +1,5 @@
-"""Helpers for the suite's ROS integration tests: isolated DDS domains and node subprocesses.
+"""
+Helpers for the suite's ROS integration tests: isolated DDS domains and node subprocesses.
 
 Every test run keeps DDS discovery on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) and
 uses its own ROS_DOMAIN_ID, so parallel test runs never see each other.
@@ -15,7 +16,8 @@ import time
 
 
 def isolate_ros_domain(domain_id):
-    """Set the environment of this process (and its children) to a private, local DDS domain.
+    """
+    Set the environment of this process (and its children) to a private, local DDS domain.
 
     Call before ``rclpy.init``. An externally set ``HUBO_TEST_DOMAIN_OFFSET`` shifts every id, so
     two whole test runs on one machine can be kept apart too.
@@ -28,7 +30,8 @@ def isolate_ros_domain(domain_id):
 
 
 def child_env(module, extra_env=None):
-    """Environment for a subprocess running ``module``: the same code as the test imports.
+    """
+    Environment for a subprocess running ``module``: the same code as the test imports.
 
     Prepends the directory that holds the module's top-level package to PYTHONPATH, so a test
     run from the source tree starts the source version of the node, not a stale installed one.
@@ -44,7 +47,8 @@ def child_env(module, extra_env=None):
 
 @contextlib.contextmanager
 def node_process(module, ros_args=(), extra_env=None, stop_timeout=10.0):
-    """Run ``python -m module --ros-args ...`` for the duration of the ``with`` block.
+    """
+    Run ``python -m module --ros-args ...`` for the duration of the ``with`` block.
 
     Yields the Popen object (stdout and stderr merged, text). On exit sends SIGTERM, waits
     ``stop_timeout`` seconds, then SIGKILL. The output is available as ``proc.output`` afterwards.
@@ -68,7 +72,7 @@ def node_process(module, ros_args=(), extra_env=None, stop_timeout=10.0):
 
 
 def wait_for(predicate, timeout, spin=None, period=0.05):
-    """Poll ``predicate`` (after ``spin()``, if given) until it is true or ``timeout`` [s] passes."""
+    """Poll ``predicate`` (after ``spin()``, if given) until true or ``timeout`` [s] passed."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if spin is not None:
