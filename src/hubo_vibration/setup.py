@@ -24,7 +24,8 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-
+            'vibration_node = hubo_vibration.node:main',
+            'vibration_plot = hubo_vibration.plot:main',
         ],
     },
 )

@@ -4,8 +4,6 @@ ROS 2 plumbing shared by every node of the suite: QoS profiles, message helpers,
 This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 """
 
-import signal
-
 import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -48,12 +46,9 @@ def spin_until_shutdown(node, executor=None):
 
     Uses a loop of ``spin_once`` with a finite timeout: a bare ``rclpy.spin`` was seen to hang
     in ``wait_set.wait`` on SIGTERM from a non-interactive shell, and the EventsExecutor of this
-    rclpy busy-loops without a timeout.
+    rclpy busy-loops without a timeout. rclpy's own SIGINT/SIGTERM handlers (installed by
+    ``rclpy.init``) shut the context down, which ends the loop.
     """
-    def _on_sigterm(signum, frame):
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, _on_sigterm)
     if executor is None:
         executor = rclpy.executors.SingleThreadedExecutor()
     executor.add_node(node)

@@ -1,0 +1,159 @@
+"""
+Integration over DDS: the node as a process, disturbed through its service.
+
+With control on, an injected angle decays without oscillation while the open-loop topic keeps
+oscillating; with control off (parameter) the state oscillates too; bad parameter values and
+requests are rejected; the swing leg and the reference follow /joint_states.
+"""
+
+from hubo_interfaces.srv import InjectDisturbance
+from hubo_kinematics.model import load_model
+from hubo_kinematics.ros_common import STREAM_QOS
+from hubo_kinematics.testing import node_process, wait_for
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from sensor_msgs.msg import JointState
+
+NOISE = 1e-6     # [rad] values this small count as zero (a decayed loop sits at ~1e-20)
+
+
+class Probe:
+    """Test-side node: records both topics, calls the service and sets parameters."""
+
+    def __init__(self):
+        self.node = rclpy.create_node('vibration_probe')
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.node)
+        self.samples = {'state': [], 'open_loop': []}
+        for topic, buf in self.samples.items():
+            self.node.create_subscription(JointState, f'/hubo/vibration/{topic}',
+                                          lambda m, b=buf: b.append(m), STREAM_QOS)
+        self.client = self.node.create_client(InjectDisturbance,
+                                              '/hubo/vibration/inject_disturbance')
+        self.params = AsyncParameterClient(self.node, 'hubo_vibration')
+        self.pub = self.node.create_publisher(JointState, '/joint_states', STREAM_QOS)
+
+    def spin(self, seconds=0.05):
+        self.executor.spin_once(timeout_sec=seconds)
+
+    def record(self, seconds):
+        for buf in self.samples.values():
+            buf.clear()
+        wait_for(lambda: False, seconds, spin=self.spin)
+        return {k: (np.array([m.position for m in v]), [tuple(m.name) for m in v])
+                for k, v in self.samples.items()}
+
+    def call(self, future, timeout=10.0):
+        assert wait_for(future.done, timeout, spin=self.spin), 'no answer'
+        return future.result()
+
+    def inject(self, axis, kind, magnitude):
+        req = InjectDisturbance.Request(axis=axis, kind=kind, magnitude=magnitude)
+        return self.call(self.client.call_async(req))
+
+    def set_param(self, name, value):
+        return self.call(self.params.set_parameters([Parameter(name, value=value)])).results[0]
+
+
+def sign_changes(x):
+    """Zero crossings of each column, ignoring values within NOISE of zero."""
+    out = []
+    for col in x.T:
+        s = np.sign(col[np.abs(col) > NOISE])
+        out.append(int(np.sum(s[1:] != s[:-1])))
+    return out
+
+
+@pytest.fixture(scope='module')
+def probe():
+    rclpy.init()
+    try:
+        with node_process('hubo_vibration.node') as proc:
+            p = Probe()
+            try:
+                ready = wait_for(lambda: p.client.service_is_ready() and len(
+                    p.samples['state']) > 5 and p.params.services_are_ready(), 20.0,
+                    spin=p.spin)
+                assert ready, 'node did not come up'
+                yield p
+            finally:
+                p.node.destroy_node()
+        assert 'Traceback' not in proc.output, proc.output
+        assert 'loop stats' in proc.output
+    finally:
+        rclpy.try_shutdown()
+
+
+def test_control_on_disturbance_decays_without_oscillation(probe):
+    assert probe.inject('', 'angle', 0.05).success
+    rec = probe.record(1.5)
+    closed, names = rec['state']
+    opened, _ = rec['open_loop']
+    assert names[0] == ('l_hip_roll', 'l_hip_pitch')
+    assert len(closed) > 100                    # 100 Hz default publish rate
+    assert np.max(np.abs(closed)) == pytest.approx(0.05, rel=0.3)
+    assert sign_changes(closed) == [0, 0]
+    tail = np.abs(closed[len(closed) // 2:])    # decayed after 0.75 s (t_s = 0.195 s)
+    assert np.all(tail < 0.001)
+    env = np.maximum.accumulate(np.abs(closed)[::-1], axis=0)[::-1]
+    assert np.all(np.diff(env, axis=0) <= 0.0)  # monotone envelope (true of any envelope)
+    peak = np.argmax(np.abs(closed), axis=0)
+    for j in range(2):
+        assert np.all(np.diff(np.abs(closed[peak[j]:, j])) <= 1e-12)   # decays monotonically
+    assert min(sign_changes(opened)) >= 6       # open loop: ~3 Hz for 1.5 s
+    assert np.max(np.abs(opened[-30:])) > 0.03
+
+
+def test_bad_requests_and_parameters_are_rejected(probe):
+    for axis, kind in (('yaw', 'angle'), ('roll', 'push')):
+        res = probe.inject(axis, kind, 0.01)
+        assert not res.success and res.message
+    res = probe.set_param('closed_loop_frequency', 10.0)
+    assert not res.successful and 'too low' in res.reason
+    res = probe.set_param('derivative_filter_tau', 0.5)
+    assert not res.successful and 'too slow' in res.reason
+    res = probe.set_param('swing_leg', 'both')
+    assert not res.successful
+    probe.pub.publish(JointState(name=['l_hip_roll'], position=[0.1, 0.2]))   # bad: skipped
+    assert probe.set_param('closed_loop_frequency', 40.0).successful
+    assert probe.set_param('closed_loop_frequency', 30.0).successful
+
+
+def test_control_off_keeps_oscillating(probe):
+    assert probe.set_param('control_enabled', False).successful
+    try:
+        assert probe.inject('roll', 'angle', 0.05).success
+        rec = probe.record(1.5)
+        closed, _ = rec['state']
+        assert sign_changes(closed)[0] >= 6
+        assert np.max(np.abs(closed[-30:, 0])) > 0.03
+    finally:
+        assert probe.set_param('control_enabled', True).successful
+    wait_for(lambda: False, 1.0, spin=probe.spin)          # let it decay again
+
+
+def test_reference_and_swing_leg_follow_joint_states(probe):
+    names = list(load_model().joint_names)
+    q = np.zeros(12)
+    i_roll, i_pitch = names.index('r_hip_roll'), names.index('r_hip_pitch')
+    for k in range(60):                          # the right hip moves for 0.6 s, then holds
+        q[i_roll], q[i_pitch] = 0.002 * min(k, 50), -0.003 * min(k, 50)
+        probe.pub.publish(JointState(name=names, position=q.tolist()))
+        wait_for(lambda: False, 0.01, spin=probe.spin)
+    rec = probe.record(1.0)
+    closed, got = rec['state']
+    assert got[-1] == ('r_hip_roll', 'r_hip_pitch')
+    np.testing.assert_allclose(closed[-1], [0.1, -0.15], atol=1e-6)   # zero static error
+    opened, _ = rec['open_loop']
+    assert abs(np.mean(opened[:, 0]) - 0.1 * 469.4 / 496.4) < 0.02    # DC gain 0.9456
+    assert probe.set_param('swing_leg', 'left').successful        # fixed: the left leg at rest
+    try:
+        closed, got = probe.record(0.5)['state']
+        assert got[-1] == ('l_hip_roll', 'l_hip_pitch')
+        np.testing.assert_allclose(closed[-1], [0.0, 0.0], atol=1e-12)
+    finally:
+        assert probe.set_param('swing_leg', 'auto').successful
