@@ -24,7 +24,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-
+            'dynamics_node = hubo_dynamics.node:main',
         ],
     },
 )

@@ -1,0 +1,188 @@
+"""hubo_dynamics node: a real process fed a plan and a /joint_states stream over DDS."""
+
+import time
+
+from builtin_interfaces.msg import Duration, Time
+from hubo_dynamics.differentiation import FilteredDifferentiator
+from hubo_dynamics.node import DynamicsNode
+from hubo_dynamics.rnea import rnea_robot
+from hubo_kinematics.model import load_model
+from hubo_kinematics.ros_common import PLAN_QOS, seconds_to_duration, STREAM_QOS
+from hubo_kinematics.testing import node_process, wait_for
+import numpy as np
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+T_SEG = 0.5
+STEP = 0.05
+TORQUE_TOL = 1e-6  # N m: the plan match stops at 1 ns of plan time
+
+
+@pytest.fixture
+def ros():
+    rclpy.init()
+    node = rclpy.create_node('dynamics_test_client')
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        yield node, executor
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def _motion():
+    rng = np.random.default_rng(12)
+    poses = rng.uniform(-0.4, 0.4, (3, 12))
+    poses[:, [3, 9]] = np.abs(poses[:, [3, 9]])  # knees flexed
+
+    def state(t):
+        k = min(int(t // T_SEG), 1)
+        s = min((t - k * T_SEG) / T_SEG, 1.0)
+        d = poses[k + 1] - poses[k]
+        return (poses[k] + d * (3 * s * s - 2 * s ** 3), d * (6 * s - 6 * s * s) / T_SEG,
+                d * (6 - 12 * s) / T_SEG ** 2)
+    return state, 2 * T_SEG
+
+
+def _stamp(t):
+    return Time(sec=int(t), nanosec=int(round((t - int(t)) * 1e9)))
+
+
+def _joint_state(names, t, q, qd, order=None):
+    order = np.arange(len(names)) if order is None else order
+    msg = JointState(name=[names[i] for i in order], position=[float(q[i]) for i in order],
+                     velocity=[float(qd[i]) for i in order])
+    msg.header.stamp = _stamp(t)
+    return msg
+
+
+def test_node_end_to_end(ros):
+    node, executor = ros
+    model = load_model()
+    names = model.joint_names
+    state, duration = _motion()
+    times = np.arange(0.0, duration + STEP / 2, STEP)
+    plan_q, plan_qd, plan_qdd = (np.array(x) for x in zip(*(state(t) for t in times)))
+
+    torques, plans = [], []
+    node.create_subscription(JointState, '/hubo/joint_torques', torques.append, STREAM_QOS)
+    node.create_subscription(JointTrajectory, '/hubo/trajectory_torques', plans.append, PLAN_QOS)
+    plan_pub = node.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
+    js_pub = node.create_publisher(JointState, '/joint_states', STREAM_QOS)
+
+    def spin():
+        executor.spin_once(timeout_sec=0.05)
+
+    with node_process('hubo_dynamics.node') as proc:
+        assert wait_for(lambda: js_pub.get_subscription_count() > 0
+                        and plan_pub.get_subscription_count() > 0, 20.0, spin=spin), \
+            'node did not subscribe'
+        base = 1000.0  # stamp of plan time 0
+        plan = JointTrajectory(joint_names=list(names))
+        plan.header.stamp = _stamp(base)
+        plan.points = [JointTrajectoryPoint(positions=q.tolist(), velocities=v.tolist(),
+                                            accelerations=a.tolist(),
+                                            time_from_start=seconds_to_duration(t, Duration))
+                       for q, v, a, t in zip(plan_q, plan_qd, plan_qdd, times)]
+        plan_pub.publish(plan)
+        assert wait_for(lambda: plans, 10.0, spin=spin), 'no /hubo/trajectory_torques'
+        expected = rnea_robot(model, plan_q, plan_qd, plan_qdd)
+        got = np.array([pt.effort for pt in plans[0].points])
+        assert got.shape == expected.shape
+        np.testing.assert_allclose(got, expected, atol=1e-9)
+        assert list(plans[0].joint_names) == list(names)
+
+        # On-plan samples (joints shuffled), bad messages in between, then off-plan samples.
+        rng = np.random.default_rng(3)
+        sent, bad_stamps = [], []
+        for k, t in enumerate(np.arange(0.013, duration, 0.0173)):
+            q, qd, qdd = state(t)
+            js_pub.publish(_joint_state(names, base + t, q, qd, rng.permutation(12)))
+            sent.append((base + t, q, qd, qdd, True))
+            if k % 10 == 3:
+                tb = base + t + 0.001
+                bad = [_joint_state(names, tb, q, qd), _joint_state(names, tb + 1e-4, q, qd),
+                       _joint_state(names, tb + 2e-4, q, qd)]
+                bad[0].name[4] = 'tail_wag'
+                bad[1].position = bad[1].position[:-1]
+                bad[2].velocity[7] = float('nan')
+                for msg in bad:
+                    js_pub.publish(msg)
+                bad_stamps += [tb, tb + 1e-4, tb + 2e-4]
+        for t in np.arange(duration + 0.01, duration + 0.05, 0.01):  # the held end pose
+            js_pub.publish(_joint_state(names, base + t, plan_q[-1], np.zeros(12)))
+            sent.append((base + t, plan_q[-1], np.zeros(12), np.zeros(12), True))
+        for t in np.arange(duration + 0.1, duration + 0.3, 0.01):  # off plan: 0.2 rad away
+            q = plan_q[-1] + 0.2 + 0.1 * (t - duration) ** 2
+            qd = np.full(12, 0.2 * (t - duration))
+            js_pub.publish(_joint_state(names, base + t, q, qd))
+            sent.append((base + t, q, qd, None, False))
+        assert wait_for(lambda: len(torques) >= len(sent), 15.0, spin=spin), \
+            f'received {len(torques)} of {len(sent)} torque messages'
+        time.sleep(0.3)
+        for _ in range(5):
+            spin()
+        assert proc.poll() is None, 'node died'
+
+    assert len(torques) == len(sent), 'bad messages must be skipped'
+    diff = FilteredDifferentiator(12, 0.01)
+    for msg, (t, q, qd, qdd, on_plan) in zip(torques, sent):
+        assert msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9 == pytest.approx(t, abs=1e-9)
+        assert list(msg.name) == list(names)
+        _, qdd_fd, _ = diff.update(t, q, qd)
+        acc = qdd if on_plan else qdd_fd
+        np.testing.assert_allclose(msg.position, q, atol=1e-12)
+        np.testing.assert_allclose(msg.effort, rnea_robot(model, q, qd, acc)[0], atol=TORQUE_TOL)
+    assert 'unknown joint names' in proc.output
+    assert 'Traceback' not in proc.output and proc.returncode == 0, proc.output
+
+
+def test_parameters_are_validated(ros):
+    dyn = DynamicsNode()
+    try:
+        bad = [Parameter('acceleration_source', value='guess'),
+               Parameter('link_masses_left', value=[1.0, 2.0]),
+               Parameter('link_masses_right', value=[1.0, 2.0, 3.0, 4.0, 5.0, -6.0]),
+               Parameter('gravity', value=-1.0),
+               Parameter('filter_time_constant', value=50.0)]
+        for param in bad:
+            assert not dyn.set_parameters([param])[0].successful, param.name
+        good = [Parameter('acceleration_source', value='finite_difference'),
+                Parameter('link_masses_left', value=[1.0] * 6), Parameter('gravity', value=0.0)]
+        assert all(r.successful for r in dyn.set_parameters(good))
+        assert dyn._gravity == 0.0 and dyn._legs['left'].mass.tolist() == [1.0] * 6
+    finally:
+        dyn.destroy_node()
+
+
+def test_bad_plans_are_counted_and_skipped(ros):
+    dyn = DynamicsNode()
+    try:
+        names = list(load_model().joint_names)
+
+        def plan(times, accelerations=True, value=0.1, joint_names=names):
+            msg = JointTrajectory(joint_names=list(joint_names))
+            msg.points = [JointTrajectoryPoint(
+                positions=[value] * 12, velocities=[0.0] * 12,
+                accelerations=[0.0] * 12 if accelerations else [],
+                time_from_start=seconds_to_duration(t, Duration)) for t in times]
+            return msg
+        dyn._on_plan(plan([0.0, 1.0]))
+        good = dyn._plan
+        assert good is not None and good.duration == 1.0
+        bad = [plan([0.0, 1.0], joint_names=names[:-1] + ['tail_wag']),
+               plan([0.0, 1.0], accelerations=False), plan([0.0, 1.0], value=float('nan')),
+               plan([0.0, 0.0]), plan([])]
+        for msg in bad:
+            dyn._on_plan(msg)
+        assert dyn._plan is good
+        assert sum(dyn._rejected.values()) == len(bad)
+        assert all(kind.startswith('plan: ') for kind in dyn._rejected)
+    finally:
+        dyn.destroy_node()
