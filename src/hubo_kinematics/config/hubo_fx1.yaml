@@ -77,5 +77,10 @@ vibration_plant:
   roll:  {num: 469.4, den: 496.4}
   pitch: {num: 322.3, den: 322.3}
 
+# Named poses [rad], DH order (unlike the _deg keys above, these are radians).
+# ik_seed: the default IK seed, a slight crouch (hip pitch -20 deg = thigh forward, knee +40 deg,
+# ankle pitch -20 deg so the last link points straight down again), inside the limits of both
+# legs and away from the straight-knee singularity of "stand".
 named_poses:
   stand: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  ik_seed: [0.0, 0.0, -0.3490658503988659, 0.6981317007977318, -0.3490658503988659, 0.0]

@@ -112,7 +112,13 @@ class RobotModel:
 
 def default_model_path():
     """Locate the model file: $HUBO_MODEL_FILE, the source tree, then the installed share/."""
-    env = os.environ.get(MODEL_FILE_ENV)
+    return _default_model_path(os.environ.get(MODEL_FILE_ENV))
+
+
+@functools.lru_cache(maxsize=8)
+def _default_model_path(env):
+    # Cached per value of $HUBO_MODEL_FILE: the file-system lookups cost about 40 us, which
+    # matters for callers (the IK solver) that call load_model() once per request.
     if env:
         return Path(env)
     source_tree = Path(__file__).resolve().parents[1] / 'config' / MODEL_FILE_NAME
