@@ -24,6 +24,13 @@ export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
 export PYTHONUNBUFFERED=1
 if [ -z "${HUBO_ENV_NO_INSTALL:-}" ] && [ -f "$_hubo_ws/install/setup.bash" ]; then
   source "$_hubo_ws/install/setup.bash"
+  # Console scripts (kinematics_node, hubo, hubo-bringup, ...) live in install/<pkg>/lib/<pkg>
+  # (where `ros2 run` looks); put them on PATH since ros2cli is not available everywhere.
+  for _hubo_bin in "$_hubo_ws"/install/*/lib/hubo_*; do
+    case ":$PATH:" in *":$_hubo_bin:"*) ;; *) [ -d "$_hubo_bin" ] && PATH="$_hubo_bin:$PATH";; esac
+  done
+  export PATH
+  unset _hubo_bin
 fi
 [ "$_hubo_nounset" = 1 ] && set -u
 unset _hubo_ws _hubo_nounset
