@@ -24,7 +24,8 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-
+            'trajectory_node = hubo_trajectory.node:main',
+            'gait_plot = hubo_trajectory.gait_plot:main',
         ],
     },
 )

@@ -1,0 +1,290 @@
+"""
+The four motions of the report (section E): stand, swing, kick, walk, as 12-joint plans.
+
+Each motion is a **body** (a sequence of segments that starts and ends in the same pose at rest,
+so it can loop) preceded by a **blend-in** from the robot's current state. All times are
+arguments: nothing here reads a clock.
+
+* ``stand``: all joints zero, held for ``stand.duration`` (report Fig. 7).
+* ``swing``: joint space ("forward kinematics" style, Fig. 8): stand -> target joint angles of
+  one leg or both (``swing.legs``, ``swing.target_left/right``) -> hold -> stand.
+* ``kick``: Cartesian ("inverse kinematics" style, Fig. 9): stand -> chamber pose (joint cubic to
+  the IK solution of ``kick.start``) -> the foot tip on the straight line ``kick.start`` ->
+  ``kick.target`` -> hold -> back along the same line -> stand. The line is timed by the Hermite
+  blend s(t) (cubic, or quintic with ``interpolation``), the IK of
+  :func:`hubo_kinematics.ik.solve_ik` is solved at ``kick.samples`` points, each seeded by the
+  previous solution, and a clamped cubic spline (zero end velocities, C2) joins the solutions;
+  where that spline would overshoot a joint limit between samples (IK solutions resting on a
+  limit) a shape-preserving PCHIP (C1, no overshoot) is used instead. At the samples the foot is
+  on the line to the IK tolerance (1e-7 m); in between, within about 1e-7 m for the defaults.
+* ``walk``: the six-pose gait of :mod:`hubo_trajectory.gait` (Fig. 6), pose 1 -> ... -> 6 -> 1.
+
+Blend-in: a Hermite segment from the current (q, qd[, qdd]) to the body's first pose at rest in
+``blend_duration`` (the cubic matches position and velocity, the quintic the acceleration too);
+if it would leave the joint limits (a fast current velocity toward a limit) it is retried with
+half and a quarter of the duration, then refused. No blend when the robot already rests there.
+
+``speed`` divides every duration (1.0 = nominal). Every plan is checked for NaN and against the
+joint limits on a fine time grid before it is returned: an impossible request raises
+:class:`~hubo_trajectory.exceptions.PlanError` with the reason, nothing is clipped.
+"""
+
+from dataclasses import dataclass
+import math
+
+from hubo_kinematics.exceptions import KinematicsError
+from hubo_kinematics.frames import point_to_dh_base
+from hubo_kinematics.ik import solve_ik
+from hubo_kinematics.model import load_model
+import numpy as np
+
+from .exceptions import PlanError, UnknownMotion
+from .gait import gait_poses
+from .hermite import hermite_coefficients, hermite_evaluate, Interpolation
+from .plan import HermiteSegment, Plan, SPLINE_PCHIP, SplineSegment
+from .settings import check_settings, default_settings, MOTIONS
+
+CHECK_DT = 0.002            # [s] finest grid of the limit check
+REST_TOL = 1e-12            # [rad], [rad/s]: below this the robot rests at the body start
+BLEND_RETRY = (1.0, 0.5, 0.25)
+KICK_IK_TOL = 1e-7          # [m] IK tolerance of the kick line samples
+KICK_MAX_JOINT_STEP = 0.25  # [rad] largest joint change between two kick samples (branch jump)
+MAX_PLAN_POINTS = 100_000   # published plan points (duration / plan_dt) of one pass
+
+
+@dataclass(frozen=True)
+class JointState:
+    """State of the 12 joints: q [rad], qd [rad/s], qdd [rad/s^2], model joint order."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+    @classmethod
+    def rest(cls, q):
+        """Return the state at rest in ``q``."""
+        q = np.asarray(q, dtype=float)
+        return cls(q, np.zeros_like(q), np.zeros_like(q))
+
+
+def joint_limits(model):
+    """Lower and upper limits (12,) [rad] in the model's joint order."""
+    legs = [model.leg('left'), model.leg('right')]
+    return np.concatenate([g.lower for g in legs]), np.concatenate([g.upper for g in legs])
+
+
+def _columns(model, leg_name):
+    names = model.leg(leg_name).joint_names
+    return [model.joint_names.index(n) for n in names]
+
+
+def _check_speed(speed):
+    if isinstance(speed, bool) or not isinstance(speed, (int, float, np.number)):
+        raise PlanError(f'speed must be a number, got {speed!r}')
+    if not math.isfinite(speed) or speed <= 0.0:
+        raise PlanError(f'speed must be finite and > 0 (1.0 = nominal), got {speed}')
+    return float(speed)
+
+
+def _stand_body(model, s, interp, scale):
+    zero = np.zeros(len(model.joint_names))
+    return [HermiteSegment.between(zero, zero, s['stand.duration'] * scale, label='stand')]
+
+
+def _swing_body(model, s, interp, scale):
+    zero = np.zeros(len(model.joint_names))
+    target = zero.copy()
+    legs = ('left', 'right') if s['swing.legs'] == 'both' else (s['swing.legs'],)
+    for name in legs:
+        leg = model.leg(name)
+        q_leg = np.asarray(s[f'swing.target_{name}'], dtype=float)
+        bad = [f'{j} = {np.degrees(v):.1f} deg not in [{np.degrees(lo):.1f}, {np.degrees(hi):.1f}]'
+               for j, v, lo, hi in zip(leg.joint_names, q_leg, leg.lower, leg.upper)
+               if not lo <= v <= hi]
+        if bad:
+            raise PlanError(f'swing target of the {name} leg outside the joint limits: '
+                            + '; '.join(bad))
+        target[_columns(model, name)] = q_leg
+    duration = s['swing.duration'] * scale
+    segments = [HermiteSegment.between(zero, target, duration, interpolation=interp,
+                                       label='swing out')]
+    if s['swing.hold'] > 0.0:
+        segments.append(HermiteSegment.between(target, target, s['swing.hold'] * scale,
+                                               label='swing hold'))
+    segments.append(HermiteSegment.between(target, zero, duration, interpolation=interp,
+                                           label='swing back'))
+    return segments
+
+
+def kick_line(model, s):
+    """Start and target (3,) [m] of the kick line in dh_base, and the kicking LegModel."""
+    leg = model.leg(s['kick.leg'])
+    p0 = point_to_dh_base(np.asarray(s['kick.start'], dtype=float), s['kick.frame'], model)
+    p1 = point_to_dh_base(np.asarray(s['kick.target'], dtype=float), s['kick.frame'], model)
+    return leg, p0, p1
+
+
+def kick_ik_samples(model, s, interp):
+    """
+    Solve the IK along the kick line, seeding each sample with the previous solution.
+
+    Returns times (m,) [s] (nominal speed), joint angles (m, 6) [rad] and the foot targets
+    (m, 3) [m] in dh_base, timed by the Hermite blend s(t) over ``kick.duration``.
+    """
+    leg, p0, p1 = kick_line(model, s)
+    for label, point in (('target', p1), ('start', p0)):
+        try:
+            solve_ik(leg, point, tol=KICK_IK_TOL, model=model)
+        except KinematicsError as exc:
+            raise PlanError(f'kick {label} {np.round(point, 4).tolist()} m (dh_base) is '
+                            f'unreachable for the {leg.name} leg: {exc}') from None
+    duration = s['kick.duration']
+    times = np.linspace(0.0, duration, int(s['kick.samples']))
+    progress = hermite_evaluate(hermite_coefficients(0.0, 1.0, duration, interpolation=interp),
+                                duration, times)[0][:, 0]
+    points = p0 + progress[:, None] * (p1 - p0)
+    q = np.empty((times.size, 6))
+    seed = None
+    for k, point in enumerate(points):
+        try:
+            result = solve_ik(leg, point, seed=seed, tol=KICK_IK_TOL, model=model)
+        except KinematicsError as exc:
+            where = 'start' if k == 0 else f'{progress[k]:.0%} of the way to the target'
+            raise PlanError(f'kick: foot position {np.round(point, 4).tolist()} m (dh_base) at '
+                            f'the line {where} is unreachable: {exc}') from None
+        if k and np.max(np.abs(result.q - q[k - 1])) > KICK_MAX_JOINT_STEP:
+            raise PlanError(f'kick: the IK solution jumps by more than {KICK_MAX_JOINT_STEP} rad '
+                            f'between samples at {progress[k]:.0%} of the line (a singular or '
+                            'limit region); use more kick.samples or another target')
+        q[k] = result.q
+        seed = result.q
+    return times, q, points
+
+
+def _line_segment(times, path, label, lower, upper):
+    """C2 spline through the IK samples, or PCHIP if the spline overshoots a joint limit."""
+    segment = SplineSegment(times, path, label=label)
+    fine = np.linspace(0.0, segment.duration, max(2, int(segment.duration / CHECK_DT) * 4))
+    q = segment.evaluate(fine)[0]
+    if np.all(q >= lower) and np.all(q <= upper):
+        return segment
+    return SplineSegment(times, path, label=label, method=SPLINE_PCHIP)
+
+
+def _kick_body(model, s, interp, scale):
+    times, q_leg, _ = kick_ik_samples(model, s, interp)
+    lower, upper = joint_limits(model)
+    n = len(model.joint_names)
+    cols = _columns(model, s['kick.leg'])
+    path = np.zeros((times.size, n))
+    path[:, cols] = q_leg
+    zero = np.zeros(n)
+    chamber = s['kick.chamber_duration'] * scale
+    back_scale = s['kick.return_duration'] / s['kick.duration']
+    segments = [
+        HermiteSegment.between(zero, path[0], chamber, interpolation=interp, label='kick chamber'),
+        _line_segment(times * scale, path, 'kick out', lower, upper),
+    ]
+    if s['kick.hold'] > 0.0:
+        segments.append(HermiteSegment.between(path[-1], path[-1], s['kick.hold'] * scale,
+                                               label='kick hold'))
+    back_times = (times[-1] - times[::-1]) * back_scale * scale
+    segments += [
+        _line_segment(back_times, path[::-1], 'kick back', lower, upper),
+        HermiteSegment.between(path[0], zero, chamber, interpolation=interp, label='kick down'),
+    ]
+    return segments
+
+
+def walk_poses(model, s):
+    """Return the six gait poses (list of GaitPose) for the walk settings of ``s``."""
+    return gait_poses(model, s['walk.step_length'], s['walk.step_height'], s['walk.crouch'])
+
+
+def _walk_body(model, s, interp, scale):
+    poses = walk_poses(model, s)
+    segments = []
+    for k, pose in enumerate(poses):
+        nxt = poses[(k + 1) % len(poses)]
+        duration = s['walk.pose_duration'] * nxt.duration_scale * scale
+        segments.append(HermiteSegment.between(pose.q, nxt.q, duration, interpolation=interp,
+                                               label=f'walk pose {k + 1} -> {(k + 1) % 6 + 1}'))
+    return segments
+
+
+BODIES = {'stand': _stand_body, 'swing': _swing_body, 'kick': _kick_body, 'walk': _walk_body}
+assert tuple(BODIES) == MOTIONS
+
+
+def blend_segment(current, start, duration, interp, lower, upper):
+    """
+    Hermite segment from ``current`` (JointState) to rest at ``start`` (12,) [rad].
+
+    Returns None when the robot already rests at ``start``. Tries ``duration`` [s], then half
+    and a quarter of it if the blend would leave [lower, upper]; raises PlanError otherwise.
+    """
+    if (np.max(np.abs(current.q - start)) <= REST_TOL
+            and np.max(np.abs(current.qd)) <= REST_TOL
+            and (interp is Interpolation.CUBIC or np.max(np.abs(current.qdd)) <= REST_TOL)):
+        return None
+    for factor in BLEND_RETRY:
+        segment = HermiteSegment.between(current.q, start, duration * factor, v0=current.qd,
+                                         acc0=current.qdd, interpolation=interp, label='blend')
+        n = max(2, int(math.ceil(segment.duration / CHECK_DT)) + 1)
+        q = segment.evaluate(np.linspace(0.0, segment.duration, n))[0]
+        if np.all(q >= lower - 1e-12) and np.all(q <= upper + 1e-12):
+            return segment
+    raise PlanError('cannot blend from the current state to the motion start inside the joint '
+                    'limits (current velocity too high toward a limit)')
+
+
+def plan_motion(name, settings=None, model=None, current=None, loop=False, speed=1.0):
+    """
+    Plan motion ``name`` (one of :data:`MOTIONS`) as a :class:`~hubo_trajectory.plan.Plan`.
+
+    For instance a stand from rest at zero is one 2 s hold segment (default stand.duration):
+
+    >>> plan = plan_motion('stand')
+    >>> plan.duration, len(plan.segments)
+    (2.0, 1)
+
+    Inputs:
+        name: 'stand', 'swing', 'kick' or 'walk'.
+        settings: dict overriding :func:`~hubo_trajectory.settings.default_settings`.
+        model: RobotModel (default :func:`load_model`).
+        current: JointState to blend from (None: start directly at the motion's first pose).
+        loop: repeat the body forever (the blend-in is played once).
+        speed: playback speed factor (> 0, 1.0 = nominal): divides every duration.
+
+    Errors:
+        UnknownMotion: ``name`` is not a motion.
+        PlanError: bad setting or speed, unreachable target, plan outside the joint limits.
+
+    """
+    if name not in BODIES:
+        raise UnknownMotion(f'unknown motion {name!r}: expected one of {", ".join(MOTIONS)}')
+    model = model or load_model()
+    s = default_settings()
+    s.update(settings or {})
+    check_settings(s)
+    scale = 1.0 / _check_speed(speed)
+    interp = Interpolation.parse(s['interpolation'])
+    lower, upper = joint_limits(model)
+    body = BODIES[name](model, s, interp, scale)
+    start = body[0].evaluate([0.0])[0][0]
+    blend = None
+    if current is not None:
+        current = JointState(*(np.asarray(v, dtype=float)
+                               for v in (current.q, current.qd, current.qdd)))
+        if not all(np.all(np.isfinite(v)) and v.shape == start.shape
+                   for v in (current.q, current.qd, current.qdd)):
+            raise PlanError(f'current state must be {start.size} finite values per field')
+        blend = blend_segment(current, start, s['blend_duration'] * scale, interp, lower, upper)
+    segments = ([blend] if blend is not None else []) + body
+    plan = Plan(model.joint_names, segments, name=name, loop=loop,
+                loop_from=len(segments) - len(body))
+    if plan.duration / s['plan_dt'] > MAX_PLAN_POINTS:
+        raise PlanError(f'{name}: {plan.duration:.1f} s at plan_dt {s["plan_dt"]} s exceeds '
+                        f'{MAX_PLAN_POINTS} plan points; raise plan_dt or shorten the motion')
+    plan.check(lower, upper, min(s['plan_dt'], CHECK_DT))
+    return plan

@@ -1,0 +1,202 @@
+"""
+ROS 2 node ``hubo_trajectory``: plays the motions stand/swing/kick/walk (thin shell).
+
+Publishes ``/joint_states`` (sensor_msgs/JointState: the 12 joint names, position [rad] and
+velocity [rad/s], header.stamp = the sample time) at ``rate`` Hz, always: while a motion plays
+the plan's state at the sample time; when idle (after a non-looping motion ends, or before any:
+the zero stand pose) the held last pose with zero velocity. Sample times lie on a fixed grid
+``origin + k / rate`` of the node's clock (ROS time: ``use_sim_time`` is honoured); each timer
+tick reads the clock and publishes every grid sample due by then (hubo_trajectory.player), so a
+late tick catches up instead of skipping and the stream neither drifts nor loses samples
+(beyond 0.1 s of stall the oldest are dropped, with a throttled warning). With use_sim_time
+nothing is published before the first /clock message; the initial motion starts at the first
+tick with a running clock.
+
+Publishes the plan on ``/hubo/trajectory`` (trajectory_msgs/JointTrajectory, PLAN_QOS: reliable,
+transient local, depth 1): positions, velocities and accelerations per point on a ``plan_dt``
+grid plus every segment boundary and knot; ``header.stamp`` is the plan's start time, so a
+/joint_states sample of stamp t belongs to plan time ``t - header.stamp`` (compare with
+``time_from_start``). A looping motion republishes its looped part (without the blend-in) at
+the start of every further pass, stamped with that pass's start.
+
+Service ``/hubo/play_motion`` (hubo_interfaces/srv/PlayMotion) switches motion with a blend from
+the current state (hubo_trajectory.motions); a refused request (unknown motion, bad speed,
+unreachable target, joint limits) answers success=false with the reason and changes nothing.
+Parameters: see hubo_trajectory.settings.SPECS (validated on every change).
+"""
+
+import os
+
+from builtin_interfaces.msg import Duration as DurationMsg, Time as TimeMsg
+from hubo_interfaces.srv import PlayMotion
+from hubo_kinematics.model import load_model
+from hubo_kinematics.ros_common import PLAN_QOS, run_node, seconds_to_duration, STREAM_QOS
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType, SetParametersResult)
+import rclpy
+from rclpy.node import Node
+from sensor_msgs.msg import JointState as JointStateMsg
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from .exceptions import PlanError
+from .motions import plan_motion
+from .player import NS, Player, SampleGrid
+from .settings import default_settings, DOUBLE, DOUBLE_ARRAY, INTEGER, SPECS, validate
+
+TYPES = {DOUBLE: ParameterType.PARAMETER_DOUBLE, INTEGER: ParameterType.PARAMETER_INTEGER,
+         DOUBLE_ARRAY: ParameterType.PARAMETER_DOUBLE_ARRAY}
+NODE_ONLY = ('rate', 'initial_motion')
+EXECUTOR_ENV = 'HUBO_EXECUTOR'
+MAX_CATCH_UP_S = 0.1  # [s] a late tick publishes the samples it missed, up to this much
+
+
+def descriptor(spec):
+    """Build the ParameterDescriptor (type, description, range) of a settings spec."""
+    d = ParameterDescriptor(description=spec.description,
+                            type=TYPES.get(spec.kind, ParameterType.PARAMETER_STRING))
+    if spec.kind == DOUBLE:
+        d.floating_point_range = [FloatingPointRange(from_value=spec.low, to_value=spec.high)]
+    elif spec.kind == INTEGER:
+        d.integer_range = [IntegerRange(from_value=spec.low, to_value=spec.high, step=1)]
+    elif spec.choices:
+        d.additional_constraints = 'one of: ' + ', '.join(repr(c) for c in spec.choices)
+    return d
+
+
+def plan_message(plan, stamp, sample):
+    """Build the JointTrajectory of ``sample`` (PlanSample of ``plan``) stamped ``stamp``."""
+    msg = JointTrajectory(joint_names=list(plan.joint_names))
+    msg.header.stamp = stamp
+    t0 = sample.t[0]
+    msg.points = [JointTrajectoryPoint(
+        positions=q.tolist(), velocities=qd.tolist(), accelerations=qdd.tolist(),
+        time_from_start=seconds_to_duration(t - t0, DurationMsg))
+        for t, q, qd, qdd in zip(sample.t, sample.q, sample.qd, sample.qdd)]
+    return msg
+
+
+class TrajectoryNode(Node):
+    """Timer-driven /joint_states publisher plus the /hubo/play_motion service."""
+
+    def __init__(self):
+        super().__init__('hubo_trajectory')
+        self.model = load_model()
+        defaults = default_settings()
+        for spec in SPECS:
+            self.declare_parameter(spec.name, defaults[spec.name], descriptor(spec))
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._after_set_parameters)
+        self.state_pub = self.create_publisher(JointStateMsg, '/joint_states', STREAM_QOS)
+        self.plan_pub = self.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
+        self.create_service(PlayMotion, '/hubo/play_motion', self._on_play_motion)
+        self.player, self.body_msg = Player(len(self.model.joint_names)), None
+        self.msg = JointStateMsg(name=list(self.model.joint_names))
+        self.timer, self.grid, self.dropped = None, None, 0
+        self._start_timer()
+        self.initial = self.get_parameter('initial_motion').value  # played at the first tick
+
+    def settings(self):
+        """Collect the current values of the motion parameters, as a dict."""
+        out = {}
+        for spec in SPECS:
+            if spec.name not in NODE_ONLY:
+                value = self.get_parameter(spec.name).value
+                out[spec.name] = list(value) if spec.kind == DOUBLE_ARRAY else value
+        return out
+
+    def _start_timer(self):
+        if self.timer is not None:
+            self.destroy_timer(self.timer)
+        rate = self.get_parameter('rate').value
+        self.timer = self.create_timer(1.0 / rate, self._on_timer)
+        first_call = self.get_clock().now().nanoseconds + (self.timer.time_until_next_call() or 0)
+        self.grid = SampleGrid(rate, first_call, max_catch_up=MAX_CATCH_UP_S * rate)
+
+    def _on_set_parameters(self, params):
+        for p in params:
+            reason = validate(p.name, p.value) if p.name != 'use_sim_time' else None
+            if reason:
+                return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    def _after_set_parameters(self, params):
+        if any(p.name == 'rate' for p in params):
+            self._start_timer()
+
+    def play(self, motion, loop, speed):
+        """Plan and start ``motion`` now; returns (success, message, duration [s])."""
+        now = self.get_clock().now()
+        try:
+            plan = plan_motion(motion, self.settings(), self.model,
+                               self.player.state_at(now.nanoseconds), loop, speed)
+        except PlanError as exc:
+            return False, str(exc), 0.0
+        dt = self.get_parameter('plan_dt').value
+        self.player.start(plan, now.nanoseconds)
+        self.plan_pub.publish(plan_message(plan, now.to_msg(), plan.tabulate(dt)))
+        self.body_msg = plan_message(plan, now.to_msg(), plan.tabulate(
+            dt, plan.loop_start)) if loop else None
+        return True, (f'playing {motion} ({"loop, " if loop else ""}speed {speed:g}, '
+                      f'{plan.duration:.3f} s, {len(plan.segments)} segments)'), plan.duration
+
+    def _on_play_motion(self, request, response):
+        try:
+            response.success, response.message, response.duration = self.play(
+                request.motion, request.loop, request.speed)
+        except Exception as exc:  # noqa: B902 - a bad request must never kill the node
+            response.success, response.message, response.duration = False, repr(exc), 0.0
+        if not response.success:
+            self.get_logger().warn(f'play_motion refused: {response.message}')
+        return response
+
+    def _on_timer(self):
+        try:
+            self._tick()
+        except Exception:  # noqa: B902 - SIGTERM may shut the context down mid-callback
+            if self.context.ok():
+                raise
+
+    def _tick(self):
+        now_ns = self.get_clock().now().nanoseconds
+        if now_ns == 0:  # use_sim_time and no /clock yet: time has not started
+            return
+        if self.initial:  # first tick: the clock runs (also with use_sim_time)
+            ok, message, _ = self.play(self.initial, False, 1.0)
+            (self.get_logger().info if ok else self.get_logger().error)(message)
+            self.initial = ''
+        stamps, dropped = self.grid.due(now_ns)
+        if dropped:
+            self.dropped += dropped
+            self.get_logger().warn(f'{self.dropped} samples dropped after stalls',
+                                   throttle_duration_sec=5.0)
+        for stamp_ns in stamps:
+            pass_start = self.player.new_pass(stamp_ns)
+            if pass_start is not None and self.body_msg is not None:
+                self.body_msg.header.stamp = _time_msg(pass_start)
+                self.plan_pub.publish(self.body_msg)
+            state = self.player.state_at(stamp_ns)
+            self.msg.header.stamp = _time_msg(stamp_ns)
+            self.msg.position = state.q.tolist()
+            self.msg.velocity = state.qd.tolist()
+            self.state_pub.publish(self.msg)
+
+
+def _time_msg(ns):
+    return TimeMsg(sec=ns // NS, nanosec=ns % NS)
+
+
+def _executor():
+    """Return an EventsExecutor (low jitter at 1 kHz); SingleThreaded if $HUBO_EXECUTOR=single."""
+    if os.environ.get(EXECUTOR_ENV, 'events') == 'single':
+        return rclpy.executors.SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
+
+
+def main(args=None):
+    """Console script ``trajectory_node``."""
+    run_node(TrajectoryNode, args=args, executor_factory=_executor)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,110 @@
+"""The six-pose gait: foot targets, sagittal IK vs forward kinematics, ground clearance, plot."""
+
+from hubo_kinematics.frames import point_from_dh_base, point_to_dh_base
+from hubo_kinematics.kinematics import foot_position
+from hubo_kinematics.model import load_model
+from hubo_trajectory.exceptions import PlanError
+from hubo_trajectory.gait import gait_poses, sagittal_leg_ik
+from hubo_trajectory.gait_plot import main as gait_plot_main
+from hubo_trajectory.motions import plan_motion
+from hubo_trajectory.settings import default_settings, load_gait
+import numpy as np
+import pytest
+
+MODEL = load_model()
+FK_TOL = 1e-9
+L, H, CROUCH = 0.3, 0.06, 0.06
+STRAIGHT_Z = -1.277  # hip centre to sole with straight legs: 0.46 + 0.467 + 0.35 m (Table 1)
+
+
+def feet_base_link(q12):
+    return {name: point_from_dh_base(foot_position(name, q12[cols]), 'base_link')
+            for name, cols in (('left', slice(0, 6)), ('right', slice(6, 12)))}
+
+
+def test_six_poses_alternate_support_and_clear_the_ground():
+    poses = gait_poses(MODEL, L, H, CROUCH)
+    assert len(poses) == 6
+    assert [p.support for p in poses] == ['right'] * 3 + ['left'] * 3
+    ground = STRAIGHT_Z + CROUCH
+    raw = load_gait()['poses']
+    for pose, spec in zip(poses, raw):
+        feet = feet_base_link(pose.q)
+        for name in ('left', 'right'):
+            assert np.allclose(feet[name], pose.feet[name], atol=FK_TOL)
+            assert feet[name][1] == pytest.approx(0.125 if name == 'left' else -0.125, abs=FK_TOL)
+        assert feet[pose.support][2] == pytest.approx(ground, abs=FK_TOL)
+        assert feet[pose.support][0] == pytest.approx(spec['support_x'] * L, abs=FK_TOL)
+        assert feet[pose.swing][0] == pytest.approx(spec['swing_x'] * L, abs=FK_TOL)
+        assert feet[pose.swing][2] - ground == pytest.approx(spec['swing_z'] * H, abs=FK_TOL)
+        assert feet[pose.swing][2] > feet[pose.support][2] + 0.25 * H
+        assert MODEL.leg('left').within_limits(pose.q[:6])
+        assert MODEL.leg('right').within_limits(pose.q[6:])
+        # human-like: knees bent forward, yaw and roll zero, sole level
+        assert np.all(pose.q[[3, 9]] > 0.0)
+        assert np.all(pose.q[[0, 1, 5, 6, 7, 11]] == 0.0)
+        assert np.allclose(pose.q[[2, 8]] + pose.q[[3, 9]] + pose.q[[4, 10]], 0.0, atol=1e-12)
+    # step length: feet L apart when the support changes (poses 3 -> 4 and 6 -> 1)
+    for k in (2, 5):
+        feet = feet_base_link(poses[k].q)
+        assert abs(feet['left'][0] - feet['right'][0]) == pytest.approx(L, abs=FK_TOL)
+
+
+def test_sagittal_ik_matches_forward_kinematics():
+    rng = np.random.default_rng(1)
+    for name in ('left', 'right'):
+        leg = MODEL.leg(name)
+        for _ in range(50):
+            target = np.array([0.125 if name == 'left' else -0.125,
+                               rng.uniform(-0.4, 0.4), rng.uniform(-1.25, -0.9)])
+            q = sagittal_leg_ik(leg, target)
+            assert np.linalg.norm(foot_position(leg, q) - target) < FK_TOL
+
+
+def test_walk_follows_the_poses_and_keeps_the_swing_foot_up():
+    settings = {'walk.step_length': L, 'walk.step_height': H, 'walk.crouch': CROUCH,
+                'walk.pose_duration': 0.4}
+    plan = plan_motion('walk', settings, loop=True)
+    poses = gait_poses(MODEL, L, H, CROUCH)
+    assert len(plan.segments) == 6 and plan.duration == pytest.approx(2.4)
+    for k, pose in enumerate(poses):
+        assert np.allclose(plan.sample(plan.starts[k]).q[0], pose.q, atol=1e-12)
+    ground = STRAIGHT_Z + CROUCH
+    # within a half-cycle's two swing transitions the swing sole stays >= H/2 - 1 mm up and the
+    # support sole within 5 mm of the ground (joint-space cubics: it dips about 3.4 mm)
+    for k in (0, 1, 3, 4):
+        t = plan.starts[k] + np.linspace(0, plan.segments[k].duration, 101)
+        feet = feet_base_link_many(plan.sample(t).q)
+        swing, support = poses[k].swing, poses[k].support
+        assert feet[swing][:, 2].min() > ground + 0.5 * H - 1e-3
+        assert np.abs(feet[support][:, 2] - ground).max() < 5e-3
+
+
+def feet_base_link_many(q):
+    return {name: point_from_dh_base(foot_position(name, q[:, cols]), 'base_link')
+            for name, cols in (('left', slice(0, 6)), ('right', slice(6, 12)))}
+
+
+def test_unreachable_or_flat_gait_is_refused():
+    with pytest.raises(PlanError, match='out of reach'):
+        gait_poses(MODEL, 1.0, H, CROUCH)
+    with pytest.raises(PlanError, match='out of reach'):
+        gait_poses(MODEL, L, H, 0.0)   # straight legs cannot reach a foot forward
+    with pytest.raises(PlanError, match='walk.step_height'):
+        plan_motion('walk', {'walk.step_height': 0.0})
+    with pytest.raises(PlanError, match='must equal the hip'):
+        sagittal_leg_ik(MODEL.leg('left'), point_to_dh_base([0.0, 0.3, -1.2], 'base_link'))
+
+
+def test_defaults_come_from_gait_yaml():
+    raw, s = load_gait(), default_settings()
+    assert s['walk.step_length'] == raw['step_length']
+    assert s['walk.pose_duration'] == raw['pose_duration']
+
+
+def test_gait_plot_writes_a_png(tmp_path, capsys):
+    out = tmp_path / 'gait.png'
+    assert gait_plot_main(['-o', str(out)]) == 0
+    assert out.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    assert 'l_knee_pitch' in capsys.readouterr().out
+    assert gait_plot_main(['-o', str(out), '--step-length', '2.0']) == 1
