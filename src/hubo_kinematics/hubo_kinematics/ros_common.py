@@ -54,7 +54,13 @@ def spin_until_shutdown(node, executor=None):
     executor.add_node(node)
     try:
         while rclpy.ok():
-            executor.spin_once(timeout_sec=SPIN_PERIOD_S)
+            try:
+                executor.spin_once(timeout_sec=SPIN_PERIOD_S)
+            except Exception:
+                # A signal may shut the context down while a callback runs; its publish then
+                # fails. That is a shutdown, not a crash; anything else is a real error.
+                if rclpy.ok():
+                    raise
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
@@ -69,7 +75,13 @@ def run_node(node_factory, args=None, executor_factory=None):
     rclpy.init(args=args)
     try:
         node = node_factory()
-    except Exception:
+    except (KeyboardInterrupt, ExternalShutdownException):
         rclpy.try_shutdown()
+        return
+    except Exception:
+        stopped = not rclpy.ok()  # a SIGTERM during start-up invalidates the context
+        rclpy.try_shutdown()
+        if stopped:
+            return
         raise
     spin_until_shutdown(node, executor_factory() if executor_factory else None)
