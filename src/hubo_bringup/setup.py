@@ -24,7 +24,11 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-
+            'hubo-bringup = hubo_bringup.main:main',
+            'bringup = hubo_bringup.main:main',
+            'hubo-report = hubo_bringup.report:main',
+            'report = hubo_bringup.report:main',
+            'recorder_node = hubo_bringup.recorder:main',
         ],
     },
 )

@@ -4,6 +4,8 @@ ROS 2 plumbing shared by every node of the suite: QoS profiles, message helpers,
 This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 """
 
+import signal
+
 import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException
@@ -72,6 +74,10 @@ def spin_until_shutdown(node, executor=None):
 
 def run_node(node_factory, args=None, executor_factory=None):
     """Console-script body: init rclpy, build the node, spin until shutdown."""
+    # rclpy's SIGINT handler shuts the context down and then chains to Python's, whose
+    # KeyboardInterrupt would land inside whatever callback runs (logged as FATAL by the
+    # executor). The context shutdown alone ends the spin loop, so Python's part is a no-op.
+    signal.signal(signal.SIGINT, lambda signum, frame: None)
     rclpy.init(args=args)
     try:
         node = node_factory()

@@ -1,0 +1,161 @@
+"""
+What the suite consists of: nodes, their modules, services and topics (pure Python, no rclpy).
+
+One table used by the entry script (which processes to start, what to wait for), the recorder
+(which topics to record, with which type and QoS) and the report.
+"""
+
+from dataclasses import dataclass
+import os
+from pathlib import Path
+import sys
+
+MOTIONS = ('stand', 'swing', 'kick', 'walk')
+CONFIG_FILE_NAME = 'hubo.yaml'
+PACKAGE_NAME = 'hubo_bringup'
+
+
+@dataclass(frozen=True)
+class NodeInfo:
+    """One node of the suite: ROS node name, Python module (``main()``), services it serves."""
+
+    key: str
+    name: str
+    module: str
+    services: tuple = ()
+
+
+NODES = {
+    'kinematics': NodeInfo('kinematics', 'hubo_kinematics', 'hubo_kinematics.node',
+                           ('/hubo/compute_fk', '/hubo/solve_ik')),
+    'trajectory': NodeInfo('trajectory', 'hubo_trajectory', 'hubo_trajectory.node',
+                           ('/hubo/play_motion',)),
+    'dynamics': NodeInfo('dynamics', 'hubo_dynamics', 'hubo_dynamics.node', ()),
+    'vibration': NodeInfo('vibration', 'hubo_vibration', 'hubo_vibration.node',
+                          ('/hubo/vibration/inject_disturbance',)),
+}
+RECORDER = NodeInfo('recorder', 'hubo_recorder', 'hubo_bringup.recorder', ())
+SINGLE_PROCESS = NodeInfo('suite', 'hubo_suite', 'hubo_bringup.single_process', ())
+
+
+@dataclass(frozen=True)
+class TopicInfo:
+    """A topic of the suite: name, rosbags/ROS type name, whether it is transient-local."""
+
+    name: str
+    msgtype: str
+    latched: bool = False
+
+
+TOPICS = (
+    TopicInfo('/joint_states', 'sensor_msgs/msg/JointState'),
+    TopicInfo('/hubo/trajectory', 'trajectory_msgs/msg/JointTrajectory', latched=True),
+    TopicInfo('/hubo/trajectory_torques', 'trajectory_msgs/msg/JointTrajectory', latched=True),
+    TopicInfo('/hubo/joint_torques', 'sensor_msgs/msg/JointState'),
+    TopicInfo('/hubo/vibration/state', 'sensor_msgs/msg/JointState'),
+    TopicInfo('/hubo/vibration/open_loop', 'sensor_msgs/msg/JointState'),
+    TopicInfo('/hubo/bringup/motion', 'std_msgs/msg/String', latched=True),
+)
+# Published by hubo-bringup at every /hubo/play_motion request it makes: the motion's name.
+MOTION_TOPIC = '/hubo/bringup/motion'
+# Published by the recorder (std_msgs/String, JSON): bag path and message counts per topic.
+RECORDER_STATUS_TOPIC = '/hubo/recorder/status'
+TOPICS_BY_NAME = {t.name: t for t in TOPICS}
+
+
+def select_nodes(only=None, without=None):
+    """
+    Node keys to start, in the suite's order, from ``--only`` / ``--without`` lists.
+
+    >>> select_nodes(without=['vibration'])
+    ['kinematics', 'trajectory', 'dynamics']
+    >>> select_nodes(only=['dynamics', 'trajectory'])
+    ['trajectory', 'dynamics']
+    """
+    keys = list(NODES)
+    for given in (only or []) + (without or []):
+        if given not in NODES:
+            raise ValueError(f'unknown node {given!r}; known: {", ".join(NODES)}')
+    if only:
+        keys = [k for k in keys if k in only]
+    if without:
+        keys = [k for k in keys if k not in without]
+    return keys
+
+
+def parse_motions(text):
+    """
+    Motion names from a comma-separated list; ``all`` = stand, swing, kick, walk.
+
+    >>> parse_motions('walk')
+    ['walk']
+    >>> parse_motions('all')
+    ['stand', 'swing', 'kick', 'walk']
+    """
+    names = [m.strip() for m in str(text).split(',') if m.strip()]
+    if names == ['all']:
+        return list(MOTIONS)
+    bad = [m for m in names if m not in MOTIONS]
+    if bad or not names:
+        raise ValueError(f'unknown motion(s) {bad or text!r}; known: {", ".join(MOTIONS)}, all')
+    return names
+
+
+def default_params_file():
+    """
+    Locate the default parameter file.
+
+    The source tree's ``config/hubo.yaml`` when this module runs from the source tree (so an
+    edit there takes effect without a rebuild), else the installed
+    ``share/hubo_bringup/config/hubo.yaml``.
+    """
+    source = Path(__file__).resolve().parents[1] / 'config' / CONFIG_FILE_NAME
+    if source.is_file():
+        return source
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        return Path(get_package_share_directory(PACKAGE_NAME)) / 'config' / CONFIG_FILE_NAME
+    except Exception:  # noqa: B902 - ament index missing or package not installed
+        return source
+
+
+def node_command(module, node_name, params_file, extra_ros_args=(), python=None):
+    """
+    Command line of one node process (``python -m module --ros-args ...``).
+
+    >>> node_command('hubo_dynamics.node', 'hubo_dynamics', '/p.yaml', python='py')[:4]
+    ['py', '-m', 'hubo_dynamics.node', '--ros-args']
+    """
+    cmd = [python or sys.executable, '-m', module, '--ros-args', '-r', f'__node:={node_name}']
+    if params_file:
+        cmd += ['--params-file', str(params_file)]
+    return cmd + list(extra_ros_args)
+
+
+def child_environment(domain_id=None, base=None):
+    """
+    Environment for the children: LOCALHOST discovery always, the domain id when given.
+
+    The source tree of every suite package found on ``sys.path`` is kept on PYTHONPATH, so the
+    children run the same code as this process.
+    """
+    env = dict(os.environ if base is None else base)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env.pop('ROS_STATIC_PEERS', None)
+    if domain_id is not None:
+        env['ROS_DOMAIN_ID'] = str(int(domain_id))
+    env['PYTHONUNBUFFERED'] = '1'
+    paths = [p for p in sys.path if p and Path(p, PACKAGE_NAME).is_dir()]
+    if paths:
+        env['PYTHONPATH'] = os.pathsep.join(paths + [env.get('PYTHONPATH', '')]).rstrip(
+            os.pathsep)
+    return env
+
+
+def module_available(module):
+    """Tell whether ``module`` can be imported (without importing it)."""
+    import importlib.util
+    try:
+        return importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):
+        return False

@@ -1,0 +1,336 @@
+"""
+Process supervision for the suite: start, prefix output, restart with backoff, stop cleanly.
+
+Pure Python (no rclpy): what ``ros2 launch`` does for a list of processes, reduced to what the
+suite needs. Each child runs in its own session (process group), so a Ctrl-C on the terminal
+reaches only the supervisor, which forwards it; every child is stopped in stages:
+
+1. the forwarded signal (SIGINT or SIGTERM), then ``stop_timeout`` [s] of grace;
+2. SIGTERM, then ``kill_timeout`` [s];
+3. SIGKILL.
+
+A child that exits while the suite runs is restarted after a backoff that doubles with every
+consecutive failure (``backoff_initial`` .. ``backoff_max`` [s]); a child that ran for at least
+``stable_after`` [s] counts as healthy again (its backoff and failure count reset). After
+``max_restarts`` consecutive failures the child has failed for good: the supervisor stops the
+suite and :meth:`Supervisor.exit_code` is 1. On Linux every child gets SIGTERM should the
+supervisor itself die (``prctl(PR_SET_PDEATHSIG)``), so no node outlives it.
+
+Example (a child that exits at once is restarted twice, then given up)::
+
+    >>> import sys
+    >>> spec = ProcessSpec('quitter', [sys.executable, '-c', 'raise SystemExit(3)'])
+    >>> sup = Supervisor([spec], RestartPolicy(max_restarts=2, backoff_initial=0.01),
+    ...                  out=open('/dev/null', 'w'))
+    >>> sup.run(timeout=10.0)
+    1
+    >>> sup.children['quitter'].restarts
+    2
+"""
+
+from dataclasses import dataclass, field
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+BRINGUP_NAME = 'bringup'
+PR_SET_PDEATHSIG = 1    # linux/prctl.h
+
+
+@dataclass(frozen=True)
+class RestartPolicy:
+    """
+    When and how often a child that died is started again.
+
+    Times in seconds. ``max_restarts`` counts consecutive failures (a stable run resets it);
+    0 disables restarts.
+    """
+
+    max_restarts: int = 5
+    backoff_initial: float = 0.5
+    backoff_factor: float = 2.0
+    backoff_max: float = 8.0
+    stable_after: float = 10.0
+
+    def backoff(self, failures):
+        """
+        Delay [s] before restart number ``failures`` (1-based) of a run of failures.
+
+        >>> RestartPolicy(backoff_initial=0.5, backoff_factor=2.0, backoff_max=3.0).backoff(3)
+        2.0
+        >>> RestartPolicy(backoff_initial=0.5, backoff_factor=2.0, backoff_max=3.0).backoff(5)
+        3.0
+        """
+        delay = self.backoff_initial * self.backoff_factor ** max(0, failures - 1)
+        return float(min(delay, self.backoff_max))
+
+
+@dataclass
+class ProcessSpec:
+    """
+    One supervised process: its name (output prefix), command line and extra environment.
+
+    ``stage`` orders the shutdown: lower stages are stopped first (the recorder goes last, so it
+    still records the nodes' final messages).
+    """
+
+    name: str
+    cmd: list
+    env: dict = field(default_factory=dict)
+    stage: int = 0
+    restart: bool = True
+
+
+@dataclass
+class ChildState:
+    """Run-time state of one child (for the status line and the tests)."""
+
+    spec: ProcessSpec
+    proc: subprocess.Popen = None
+    started_at: float = 0.0
+    starts: int = 0
+    restarts: int = 0
+    failures: int = 0
+    restart_at: float = None
+    failed: bool = False
+    last_returncode: int = None
+    reader: threading.Thread = None
+
+    @property
+    def pid(self):
+        """Process id of the running child, or None."""
+        return self.proc.pid if self.proc is not None else None
+
+    @property
+    def running(self):
+        """Tell whether the child process exists and has not exited."""
+        return self.proc is not None and self.proc.poll() is None
+
+
+def describe_returncode(code):
+    """
+    Human-readable exit status of a Popen return code.
+
+    >>> describe_returncode(-9)
+    'killed by SIGKILL'
+    >>> describe_returncode(3)
+    'exit code 3'
+    """
+    if code is None:
+        return 'still running'
+    if code < 0:
+        try:
+            return 'killed by ' + signal.Signals(-code).name
+        except ValueError:
+            return f'killed by signal {-code}'
+    return f'exit code {code}'
+
+
+class Supervisor:
+    """
+    Start, watch, restart and stop a set of child processes; prefix their output.
+
+    Drive it either with :meth:`run` (blocking) or, from a loop that does other work too, with
+    :meth:`start`, then :meth:`poll` every few tens of milliseconds, and :meth:`shutdown`.
+    :meth:`request_stop` is safe to call from a signal handler.
+    """
+
+    def __init__(self, specs, policy=None, out=None, base_env=None, stop_timeout=4.0,
+                 kill_timeout=2.0, on_start=None, clock=time.monotonic):
+        names = [s.name for s in specs]
+        if len(set(names)) != len(names):
+            raise ValueError(f'process names must be unique: {names}')
+        self.children = {s.name: ChildState(s) for s in specs}
+        self.policy = policy or RestartPolicy()
+        self.out = out if out is not None else sys.stdout
+        self.base_env = dict(os.environ if base_env is None else base_env)
+        self.stop_timeout = float(stop_timeout)
+        self.kill_timeout = float(kill_timeout)
+        self.on_start = on_start
+        self.clock = clock
+        self._lock = threading.Lock()
+        self._stop_signal = None
+        self._gave_up = []
+        self._stopped = False
+
+    # ---- output -------------------------------------------------------------------------
+    def say(self, text, name=BRINGUP_NAME):
+        """Write one line ``[name] text`` to the output (thread safe)."""
+        with self._lock:
+            try:
+                self.out.write(f'[{name}] {text}\n')
+                self.out.flush()
+            except (ValueError, OSError):
+                pass
+
+    def _pump(self, name, stream):
+        for line in iter(stream.readline, ''):
+            self.say(line.rstrip('\n'), name)
+        stream.close()
+
+    # ---- life cycle ---------------------------------------------------------------------
+    def _spawn(self, child):
+        spec = child.spec
+        env = dict(self.base_env)
+        env.update(spec.env)
+        env.setdefault('PYTHONUNBUFFERED', '1')
+        child.proc = subprocess.Popen(
+            spec.cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+            bufsize=1, start_new_session=True, errors='replace',
+            preexec_fn=_die_with_parent if sys.platform.startswith('linux') else None)
+        child.started_at = self.clock()
+        child.starts += 1
+        child.restart_at = None
+        child.reader = threading.Thread(target=self._pump, args=(spec.name, child.proc.stdout),
+                                        daemon=True, name=f'out-{spec.name}')
+        child.reader.start()
+        if self.on_start is not None:
+            self.on_start(spec.name, child.starts)
+
+    def start(self):
+        """Start every child (in the order given)."""
+        for child in self.children.values():
+            self._spawn(child)
+
+    def request_stop(self, signum=signal.SIGINT):
+        """Ask for a shutdown; the signal is forwarded to the children. Signal-handler safe."""
+        if self._stop_signal is None:
+            self._stop_signal = signum
+
+    @property
+    def stop_requested(self):
+        """Tell whether :meth:`request_stop` was called or a child failed for good."""
+        return self._stop_signal is not None
+
+    def poll(self):
+        """Reap exited children, schedule and perform restarts. Return True while running."""
+        if self.stop_requested:
+            return False
+        now = self.clock()
+        for child in self.children.values():
+            if child.failed:
+                continue
+            if child.proc is not None and child.restart_at is None:
+                code = child.proc.poll()
+                if code is None:
+                    continue
+                self._on_exit(child, code, now)
+            if child.restart_at is not None and now >= child.restart_at and not child.failed:
+                child.restarts += 1
+                self.say(f'restarting {child.spec.name} (restart {child.restarts})')
+                self._spawn(child)
+        return not self.stop_requested
+
+    def _on_exit(self, child, code, now):
+        spec = child.spec
+        child.last_returncode = code
+        if child.reader is not None:
+            child.reader.join(timeout=1.0)
+        if now - child.started_at >= self.policy.stable_after:
+            child.failures = 0
+        child.failures += 1
+        how = describe_returncode(code)
+        if not spec.restart or child.failures > self.policy.max_restarts:
+            child.failed = True
+            self._gave_up.append(spec.name)
+            limit = '' if not spec.restart else \
+                f' after {self.policy.max_restarts} restarts in a row'
+            self.say(f'{spec.name} {how}: failed for good{limit}; stopping the suite')
+            self.request_stop(signal.SIGINT)
+            return
+        delay = self.policy.backoff(child.failures)
+        child.restart_at = now + delay
+        self.say(f'{spec.name} (pid {child.proc.pid}) {how}; restarting in {delay:.2f} s '
+                 f'(failure {child.failures} of at most {self.policy.max_restarts})')
+
+    def shutdown(self):
+        """Stop every child in stages (signal, SIGTERM, SIGKILL). Return the seconds it took."""
+        if self._stopped:
+            return 0.0
+        self._stopped = True
+        t0 = self.clock()
+        signum = self._stop_signal or signal.SIGINT
+        for stage in sorted({c.spec.stage for c in self.children.values()}):
+            group = [c for c in self.children.values() if c.spec.stage == stage and c.running]
+            self._stop_group(group, signum)
+        for child in self.children.values():
+            if child.proc is not None and child.reader is not None:
+                child.reader.join(timeout=1.0)
+            if child.proc is not None and child.last_returncode is None:
+                child.last_returncode = child.proc.returncode
+        return self.clock() - t0
+
+    def _stop_group(self, group, signum):
+        steps = ((signum, self.stop_timeout), (signal.SIGTERM, self.kill_timeout),
+                 (signal.SIGKILL, self.kill_timeout))
+        for sig, timeout in steps:
+            alive = [c for c in group if c.proc.poll() is None]
+            if not alive:
+                return
+            if sig != signum:
+                names = ', '.join(c.spec.name for c in alive)
+                self.say(f'{names} still running: sending {signal.Signals(sig).name}')
+            for child in alive:
+                _send(child.proc, sig)
+            deadline = self.clock() + timeout
+            while self.clock() < deadline and any(c.proc.poll() is None for c in alive):
+                time.sleep(0.02)
+        for child in group:
+            child.last_returncode = child.proc.poll()
+
+    def run(self, timeout=None, period=0.05):
+        """Start, supervise until a stop request (or ``timeout`` [s]), shut down; exit code."""
+        self.start()
+        deadline = None if timeout is None else self.clock() + timeout
+        try:
+            while self.poll():
+                if deadline is not None and self.clock() >= deadline:
+                    self.request_stop(signal.SIGINT)
+                    break
+                time.sleep(period)
+        finally:
+            self.shutdown()
+        return self.exit_code()
+
+    @property
+    def gave_up(self):
+        """Names of the children that failed for good."""
+        return list(self._gave_up)
+
+    def exit_code(self):
+        """0 when no child failed for good, else 1."""
+        return 1 if self._gave_up else 0
+
+    def status(self):
+        """Short text: every child with its pid (or state) and restart count."""
+        parts = []
+        for name, child in self.children.items():
+            state = f'pid {child.pid}' if child.running else (
+                'failed' if child.failed else 'stopped')
+            extra = f', {child.restarts} restarts' if child.restarts else ''
+            parts.append(f'{name} ({state}{extra})')
+        return ', '.join(parts)
+
+
+def _die_with_parent():
+    """
+    In the child, before exec: get SIGTERM when the supervisor dies (Linux prctl).
+
+    So a supervisor killed with SIGKILL leaves no orphaned nodes behind.
+    """
+    import ctypes
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM))
+    except (OSError, AttributeError):
+        pass
+
+
+def _send(proc, sig):
+    """Send ``sig`` to a child; ignore a child that is already gone."""
+    try:
+        proc.send_signal(sig)
+    except ProcessLookupError:
+        pass

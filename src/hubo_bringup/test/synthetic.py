@@ -1,0 +1,91 @@
+"""A synthetic bag of the suite's topics, written with rosbags (for the bag and report tests)."""
+
+from hubo_bringup.bag import BagWriter, make_typestore, qos
+import numpy as np
+
+RATE_HZ = 100.0
+T0_S = 1_700_000_000
+
+
+def names():
+    """Return the suite's 12 joint names."""
+    from hubo_kinematics.model import load_model
+    return list(load_model().joint_names)
+
+
+def _header(store, t, frame=''):
+    """Header stamped T0_S + t [s] (t relative, so that the nanoseconds stay exact)."""
+    sec = int(np.floor(t))
+    Header, Time = store.types['std_msgs/msg/Header'], store.types['builtin_interfaces/msg/Time']
+    return Header(Time(T0_S + sec, int(round((t - sec) * 1e9))), frame)
+
+
+def joint_state(store, t, joint_names, position=(), velocity=(), effort=()):
+    """Build a sensor_msgs/JointState message object."""
+    JointState = store.types['sensor_msgs/msg/JointState']
+    return JointState(_header(store, t), list(joint_names), np.asarray(position, float),
+                      np.asarray(velocity, float), np.asarray(effort, float))
+
+
+def plan(store, t, joint_names, times, positions, velocities, motion):
+    """Build a JointTrajectory message whose header.frame_id names the motion."""
+    Traj = store.types['trajectory_msgs/msg/JointTrajectory']
+    Point = store.types['trajectory_msgs/msg/JointTrajectoryPoint']
+    Duration = store.types['builtin_interfaces/msg/Duration']
+    points = []
+    for tk, p, v in zip(times, positions, velocities):
+        sec = int(np.floor(tk))
+        points.append(Point(np.asarray(p, float), np.asarray(v, float), np.zeros(len(p)),
+                            np.array([]), Duration(sec, int(round((tk - sec) * 1e9)))))
+    return Traj(_header(store, t, motion), list(joint_names), points)
+
+
+def q_of(t):
+    """Joint angles (N, 12) [rad] of the synthetic walk: smooth, inside every limit."""
+    t = np.atleast_1d(t)
+    q = np.zeros((len(t), 12))
+    q[:, 2] = q[:, 8] = -0.3 * np.sin(np.pi * t / 2.0) ** 2      # hip pitch
+    q[:, 3] = q[:, 9] = 0.6 * np.sin(np.pi * t / 2.0) ** 2       # knee
+    q[:, 4] = q[:, 10] = -0.3 * np.sin(np.pi * t / 2.0) ** 2     # ankle pitch
+    return q
+
+
+def write_bag(path, duration=4.0, store=None, events=False):
+    """Write ``duration`` [s] of every suite topic; return the number of messages per topic."""
+    store = store or make_typestore()
+    jn = names()
+    counts = {}
+    latched = qos(transient_local=True, depth=1)
+    with BagWriter(path, store) as bag:
+        def put(topic, msgtype, msg, t, offered=()):
+            stamp_ns = T0_S * 10**9 + int(round(t * 1e9))
+            bag.write(topic, msgtype, store.serialize_cdr(msg, msgtype), stamp_ns, offered)
+            counts[topic] = counts.get(topic, 0) + 1
+        if events:
+            String = store.types['std_msgs/msg/String']
+            put('/hubo/bringup/motion', 'std_msgs/msg/String', String('walk'), 0.0)
+            put('/hubo/bringup/motion', 'std_msgs/msg/String', String('stand'), duration / 2)
+        times = np.arange(0.0, 6.0 + 1e-9, 0.5)
+        q = q_of(times)
+        v = np.zeros_like(q)
+        v[1:-1:2] = 0.1                     # zero velocity at t = 0, 1, 2, ... (pose boundaries)
+        put('/hubo/trajectory', 'trajectory_msgs/msg/JointTrajectory',
+            plan(store, 0.0, jn, times, q, v, 'walk'), 0.0, [latched])
+        put('/hubo/trajectory', 'trajectory_msgs/msg/JointTrajectory',
+            plan(store, duration / 2, jn, times[:3], q[:3], v[:3], 'stand'),
+            duration / 2)
+        for k in range(int(duration * RATE_HZ)):
+            t = k / RATE_HZ
+            qk = q_of(t)[0]
+            put('/joint_states', 'sensor_msgs/msg/JointState',
+                joint_state(store, t, jn, qk, np.zeros(12)), t, [qos(depth=1000)])
+            put('/hubo/joint_torques', 'sensor_msgs/msg/JointState',
+                joint_state(store, t, jn, qk, np.zeros(12), 10.0 * qk), t)
+            hip = ['l_hip_roll', 'l_hip_pitch']
+            decay = np.exp(-5.0 * t) * 0.01
+            put('/hubo/vibration/state', 'sensor_msgs/msg/JointState',
+                joint_state(store, t, hip, [decay, qk[2] + decay], [0.0, 0.0]), t)
+            put('/hubo/vibration/open_loop', 'sensor_msgs/msg/JointState',
+                joint_state(store, t, hip, [0.01 * np.cos(20 * t), qk[2] + 0.01 * np.cos(20 * t)],
+                            [0, 0]), t)
+    return counts

@@ -1,0 +1,205 @@
+"""hubo-bringup end to end with stand-in nodes: status line, duration, restart, SIGINT, bag."""
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+from hubo_bringup.bag import bag_summary, read_messages
+from hubo_bringup.main import bag_path_for, build_parser, build_specs, main
+from hubo_bringup.single_process import node_factory
+from hubo_bringup.suite import NODES
+import psutil
+import pytest
+
+STANDINS = [arg for key in NODES for arg in ('--module', f'{key}=standin_node')]
+
+
+class Run:
+    """``python -m hubo_bringup.main ...`` with its output collected by a thread."""
+
+    def __init__(self, *args):
+        self.proc = subprocess.Popen(
+            [sys.executable, '-m', 'hubo_bringup.main', *STANDINS, *args],
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
+        self.lines = []
+        self.reader = threading.Thread(target=self._read, daemon=True)
+        self.reader.start()
+
+    def _read(self):
+        for line in self.proc.stdout:
+            self.lines.append(line.rstrip('\n'))
+
+    @property
+    def text(self):
+        return '\n'.join(self.lines)
+
+    def wait_line(self, text, timeout):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if any(text in line for line in self.lines):
+                return True
+            time.sleep(0.05)
+        return False
+
+    def child(self, node_name, timeout=5.0):
+        deadline = time.monotonic() + timeout
+        while True:
+            for c in psutil.Process(self.proc.pid).children(recursive=True):
+                try:
+                    if f'__node:={node_name}' in c.cmdline():
+                        return c
+                except psutil.NoSuchProcess:
+                    pass
+            if time.monotonic() > deadline:
+                return None
+            time.sleep(0.05)
+
+    def stop(self, timeout=20.0):
+        try:
+            tree = psutil.Process(self.proc.pid).children(recursive=True)
+        except psutil.NoSuchProcess:
+            tree = []
+        try:
+            return self.proc.wait(timeout=timeout)
+        finally:
+            if self.proc.poll() is None:
+                self.proc.send_signal(signal.SIGINT)
+                try:
+                    self.proc.wait(timeout=15.0)
+                except subprocess.TimeoutExpired:
+                    self.proc.kill()
+                    self.proc.wait()
+            for child in tree:
+                try:
+                    child.kill()
+                except psutil.NoSuchProcess:
+                    pass
+            self.reader.join(timeout=2.0)
+
+
+def test_duration_run_records_and_stops_by_itself(tmp_path):
+    bag = tmp_path / 'bag'
+    run = Run('--duration', '3', '--record', str(bag))
+    try:
+        assert run.wait_line('ready in', 40.0), run.text
+    finally:
+        code = run.stop(timeout=30.0)
+    assert code == 0, run.text
+    status = next(line for line in run.lines if 'ready in' in line)
+    for name in ('hubo_kinematics (pid', 'hubo_trajectory (pid', 'hubo_dynamics (pid',
+                 'hubo_vibration (pid', 'hubo_recorder (pid', f'recording to {bag}',
+                 'playing walk (looping) for 3 s'):
+        assert name in status, status
+    assert '[hubo_trajectory] ' in run.text and '[hubo_recorder] bag ' in run.text
+    assert 'done playing' in run.text
+    topics, storage, version = bag_summary(bag)
+    assert (storage, version) == ('mcap', 9)
+    for topic in ('/joint_states', '/hubo/joint_torques', '/hubo/vibration/state',
+                  '/hubo/vibration/open_loop', '/hubo/trajectory', '/hubo/bringup/motion'):
+        assert topics.get(topic, (None, 0))[1] > 0, topics
+    events = [m.data for t, _, m in read_messages(bag, topics={'/hubo/bringup/motion'})]
+    assert events == ['walk']
+
+
+def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
+    bag = tmp_path / 'bag'
+    run = Run('--record', str(bag))
+    try:
+        assert run.wait_line('playing walk:', 40.0), run.text
+        victim = run.child('hubo_trajectory')
+        assert victim is not None
+        t_kill = time.time()
+        victim.send_signal(signal.SIGKILL)
+        assert run.wait_line(f'hubo_trajectory (pid {victim.pid}) killed by SIGKILL', 10.0)
+        assert run.wait_line('restarting hubo_trajectory (restart 1)', 10.0), run.text
+        assert run.wait_line('playing walk again', 10.0), run.text
+        # The motion is requested again once the new trajectory node is up.
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and run.text.count('playing walk:') < 2:
+            time.sleep(0.1)
+        assert run.text.count('playing walk:') == 2, run.text
+        time.sleep(1.0)
+        children = psutil.Process(run.proc.pid).children(recursive=True)
+        t_int = time.monotonic()
+        run.proc.send_signal(signal.SIGINT)
+        code = run.stop(timeout=20.0)
+        took = time.monotonic() - t_int
+    finally:
+        if run.proc.poll() is None:
+            run.stop(timeout=1.0)
+    assert code == 0, run.text
+    assert took < 8.0
+    assert not [c for c in children if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
+    stamps = [t * 1e-9 for _, t, _ in read_messages(bag, topics={'/joint_states'})]
+    assert stamps[0] < t_kill < stamps[-1]
+    assert sum(1 for t in stamps if t > t_kill + 0.5) > 50   # the stream came back
+    events = [m.data for _, _, m in read_messages(bag, topics={'/hubo/bringup/motion'})]
+    assert events == ['walk', 'walk']
+
+
+def test_a_node_that_never_starts_fails_for_good(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, '-m', 'hubo_bringup.main', '--only', 'dynamics', '--module',
+         'dynamics=standin_node_missing_role', '--max-restarts', '1', '--ready-timeout', '30'],
+        capture_output=True, text=True, timeout=60.0)
+    assert proc.returncode == 2
+    assert 'standin_node_missing_role not found' in proc.stderr
+
+
+def test_crashing_node_gives_exit_code_1(tmp_path, monkeypatch):
+    script = tmp_path / 'crashing_node.py'
+    script.write_text('import sys\nprint("crashing", flush=True)\nsys.exit(4)\n')
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv('PYTHONPATH', f'{tmp_path}{os.pathsep}{os.environ["PYTHONPATH"]}')
+    proc = subprocess.run(
+        [sys.executable, '-m', 'hubo_bringup.main', '--only', 'dynamics', '--module',
+         'dynamics=crashing_node', '--max-restarts', '1', '--motion', 'none'],
+        capture_output=True, text=True, timeout=60.0)
+    assert proc.returncode == 1, proc.stdout
+    assert '[hubo_dynamics] crashing' in proc.stdout
+    assert 'hubo_dynamics exit code 4: failed for good after 1 restarts in a row' in proc.stdout
+
+
+def test_bad_options_exit_2():
+    assert main(['--only', 'nonsense']) == 2
+    assert main(['--motion', 'dance']) == 2
+
+
+def test_specs_command_lines(tmp_path):
+    params = tmp_path / 'p.yaml'
+    specs = build_specs(['kinematics', 'dynamics'], params, False, tmp_path / 'b')
+    assert [s.name for s in specs] == ['hubo_kinematics', 'hubo_dynamics', 'hubo_recorder']
+    assert specs[0].cmd[1:] == ['-m', 'hubo_kinematics.node', '--ros-args', '-r',
+                                '__node:=hubo_kinematics', '--params-file', str(params)]
+    assert specs[2].cmd[-2:] == ['-p', f'bag_path:={tmp_path / "b"}'] and specs[2].stage == 1
+    single = build_specs(['kinematics', 'dynamics'], params, True, None)
+    assert len(single) == 1 and single[0].cmd[1:5] == [
+        '-m', 'hubo_bringup.single_process', '--nodes', 'kinematics,dynamics']
+
+
+def test_bag_path_for_existing_dir_gets_a_new_bag(tmp_path):
+    assert bag_path_for(tmp_path / 'new') == (tmp_path / 'new').resolve()
+    inside = bag_path_for(tmp_path)
+    assert inside.parent == tmp_path.resolve() and inside.name.startswith('hubo_')
+    (tmp_path / 'old').mkdir()
+    (tmp_path / 'old' / 'metadata.yaml').write_text('x')
+    with pytest.raises(ValueError):
+        bag_path_for(tmp_path / 'old')
+
+
+def test_parser_defaults():
+    args = build_parser().parse_args([])
+    assert (args.motion, args.duration, args.record, args.single_process) == \
+        ('walk', None, None, False)
+
+
+def test_single_process_finds_each_node_class():
+    for key, info in NODES.items():
+        try:
+            factory = node_factory(info.module)
+        except ModuleNotFoundError:
+            pytest.skip(f'{info.module} not available')
+        assert callable(factory), key

@@ -1,0 +1,100 @@
+"""The recorder node over DDS: every message received is in the bag, plans latched, SIGINT."""
+
+import json
+import signal
+import subprocess
+import sys
+
+from hubo_bringup.bag import read_messages
+from hubo_kinematics.ros_common import PLAN_QOS, STREAM_QOS
+from hubo_kinematics.testing import child_env, wait_for
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+import yaml
+
+N_MESSAGES = 300
+
+
+@pytest.fixture
+def ros():
+    rclpy.init()
+    node = rclpy.create_node('recorder_test')
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        yield node, executor
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def test_records_every_message_and_closes_on_sigint(ros, tmp_path):
+    node, executor = ros
+    bag = tmp_path / 'bag'
+    names = [f'j{k}' for k in range(12)]
+    plan_pub = node.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
+    plan = JointTrajectory(joint_names=names, points=[JointTrajectoryPoint(
+        positions=[0.25] * 12)])
+    plan_pub.publish(plan)              # before the recorder exists: latched
+    js_pub = node.create_publisher(JointState, '/joint_states', STREAM_QOS)
+    status = {}
+    node.create_subscription(String, '/hubo/recorder/status',
+                             lambda m: status.update(json.loads(m.data)), 10)
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'hubo_bringup.recorder', '--ros-args', '-p',
+         f'bag_path:={bag}', '-p', 'flush_period:=0.2'],
+        env=child_env('hubo_bringup.recorder'), stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT, text=True)
+    try:
+        spin = lambda: executor.spin_once(timeout_sec=0.05)  # noqa: E731
+        assert wait_for(lambda: js_pub.get_subscription_count() > 0, 20.0, spin)
+        assert wait_for(lambda: status.get('counts', {}).get('/hubo/trajectory') == 1, 20.0,
+                        spin), status
+        for k in range(N_MESSAGES):
+            msg = JointState(name=names, position=[k * 1e-3] * 12)
+            msg.header.stamp.sec = 100 + k
+            js_pub.publish(msg)
+            if k % 50 == 0:
+                spin()
+        assert wait_for(lambda: status.get('counts', {}).get('/joint_states') == N_MESSAGES,
+                        20.0, spin), status
+        # Flushed while running: the MCAP file holds the messages before the bag is closed.
+        mcap = bag / 'bag.mcap'
+        assert wait_for(lambda: mcap.stat().st_size > N_MESSAGES * 200, 5.0, spin)
+        assert not (bag / 'metadata.yaml').exists()
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=15.0)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.communicate()
+    assert proc.returncode == 0, out
+    assert f'bag: {N_MESSAGES + 1} messages' in out
+    assert any(line.split() == ['/joint_states', str(N_MESSAGES)] for line in out.splitlines())
+    msgs = [(topic, m) for topic, _, m in read_messages(bag)]
+    js = [m for topic, m in msgs if topic == '/joint_states']
+    assert [m.header.stamp.sec for m in js] == [100 + k for k in range(N_MESSAGES)]
+    assert js[-1].position[3] == pytest.approx((N_MESSAGES - 1) * 1e-3, abs=0.0)
+    plans = [m for topic, m in msgs if topic == '/hubo/trajectory']
+    assert len(plans) == 1 and plans[0].points[0].positions[0] == 0.25
+    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap'
+    topics = {t['topic_metadata']['name']: t for t in meta['topics_with_message_count']}
+    offered = topics['/hubo/trajectory']['topic_metadata']['offered_qos_profiles'][0]
+    assert offered['durability'] == 'transient_local' and offered['reliability'] == 'reliable'
+    assert topics['/joint_states']['message_count'] == N_MESSAGES
+
+
+def test_refuses_an_existing_bag(tmp_path):
+    (tmp_path / 'bag').mkdir()
+    proc = subprocess.run(
+        [sys.executable, '-m', 'hubo_bringup.recorder', '--ros-args', '-p',
+         f'bag_path:={tmp_path / "bag"}'], env=child_env('hubo_bringup.recorder'),
+        capture_output=True, text=True, timeout=30.0)
+    assert proc.returncode == 2
+    assert 'exists already' in proc.stderr

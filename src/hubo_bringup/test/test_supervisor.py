@@ -1,0 +1,205 @@
+"""Supervisor core: restart with backoff and limit, output prefixes, signal forwarding, stages."""
+
+import io
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+from hubo_bringup.supervisor import describe_returncode, ProcessSpec, RestartPolicy, \
+    Supervisor
+import pytest
+
+PY = sys.executable
+TEST_ROOT = Path(__file__).resolve().parents[1]
+CRASH = [PY, '-c', 'import sys, time; print("up", flush=True); time.sleep({t}); sys.exit(3)']
+# A child that reports the signal it got and exits 0 (like a node's clean shutdown).
+TRAP = textwrap.dedent("""
+    import signal, sys, time
+    def bye(signum, frame):
+        print('got', signal.Signals(signum).name, flush=True)
+        sys.exit(0)
+    signal.signal(signal.SIGINT, bye)
+    signal.signal(signal.SIGTERM, bye)
+    print('ready', flush=True)
+    while True:
+        time.sleep(0.01)
+""")
+# A child that ignores SIGINT and SIGTERM: only SIGKILL stops it.
+STUBBORN = textwrap.dedent("""
+    import signal, time
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    print('ready', flush=True)
+    while True:
+        time.sleep(0.01)
+""")
+
+
+def crash_spec(name='crasher', after=0.0):
+    cmd = list(CRASH)
+    cmd[2] = cmd[2].format(t=after)
+    return ProcessSpec(name, cmd)
+
+
+def wait_output(out, text, timeout=10.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if text in out.getvalue():
+            return True
+        time.sleep(0.02)
+    return False
+
+
+def test_backoff_doubles_and_saturates():
+    policy = RestartPolicy(backoff_initial=0.25, backoff_factor=2.0, backoff_max=1.0)
+    assert [policy.backoff(k) for k in range(1, 6)] == [0.25, 0.5, 1.0, 1.0, 1.0]
+
+
+def test_describe_returncode():
+    assert describe_returncode(-9) == 'killed by SIGKILL'
+    assert describe_returncode(-15) == 'killed by SIGTERM'
+    assert describe_returncode(0) == 'exit code 0'
+
+
+def test_restart_limit_then_failed_for_good():
+    out = io.StringIO()
+    times = []
+    sup = Supervisor([crash_spec()], RestartPolicy(max_restarts=3, backoff_initial=0.1,
+                                                   backoff_factor=2.0, stable_after=60.0),
+                     out=out, on_start=lambda name, n: times.append(time.monotonic()))
+    assert sup.run(timeout=20.0) == 1
+    child = sup.children['crasher']
+    assert child.restarts == 3 and child.starts == 4 and child.failed
+    assert sup.gave_up == ['crasher']
+    gaps = [b - a for a, b in zip(times[:-1], times[1:])]
+    # Backoffs 0.1, 0.2, 0.4 s (plus the child's own run time): each gap at least its backoff.
+    for gap, backoff in zip(gaps, (0.1, 0.2, 0.4)):
+        assert gap >= backoff
+    text = out.getvalue()
+    assert text.count('[crasher] up') == 4
+    assert 'restarting in 0.10 s (failure 1 of at most 3)' in text
+    assert 'restarting in 0.40 s (failure 3 of at most 3)' in text
+    assert 'crasher exit code 3: failed for good after 3 restarts in a row' in text
+
+
+def test_stable_run_resets_failure_count():
+    out = io.StringIO()
+    policy = RestartPolicy(max_restarts=1, backoff_initial=0.05, stable_after=0.2)
+    sup = Supervisor([crash_spec(after=0.3)], policy, out=out)
+    assert sup.run(timeout=2.5) == 0
+    child = sup.children['crasher']
+    assert child.restarts >= 2, out.getvalue()
+    assert not child.failed and child.failures == 1
+
+
+def test_no_restart_spec_fails_at_once_and_stops_the_others():
+    out = io.StringIO()
+    # 'once' exits after 2 s, when 'other' surely has its signal handlers installed.
+    specs = [ProcessSpec('once', crash_spec(after=2.0).cmd, restart=False),
+             ProcessSpec('other', [PY, '-c', TRAP])]
+    sup = Supervisor(specs, RestartPolicy(backoff_initial=0.05), out=out)
+    t0 = time.monotonic()
+    assert sup.run(timeout=20.0) == 1
+    assert time.monotonic() - t0 < 10.0
+    assert sup.children['once'].restarts == 0
+    assert '[other] got SIGINT' in out.getvalue()
+
+
+@pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM])
+def test_stop_request_forwards_the_signal(signum):
+    out = io.StringIO()
+    specs = [ProcessSpec('a', [PY, '-c', TRAP]), ProcessSpec('b', [PY, '-c', TRAP])]
+    sup = Supervisor(specs, out=out)
+    sup.start()
+    try:
+        assert wait_output(out, '[a] ready') and wait_output(out, '[b] ready')
+        assert sup.poll()
+        sup.request_stop(signum)
+        assert not sup.poll()
+    finally:
+        took = sup.shutdown()
+    name = signal.Signals(signum).name
+    assert f'[a] got {name}' in out.getvalue() and f'[b] got {name}' in out.getvalue()
+    assert took < 2.0
+    assert all(c.last_returncode == 0 for c in sup.children.values())
+    assert sup.exit_code() == 0
+
+
+def test_stubborn_child_is_killed_after_the_grace_times():
+    out = io.StringIO()
+    sup = Supervisor([ProcessSpec('stubborn', [PY, '-c', STUBBORN])], out=out,
+                     stop_timeout=0.4, kill_timeout=0.4)
+    sup.start()
+    try:
+        assert wait_output(out, '[stubborn] ready')
+        sup.request_stop(signal.SIGINT)
+    finally:
+        took = sup.shutdown()
+    assert 0.8 <= took < 3.0
+    assert sup.children['stubborn'].last_returncode == -signal.SIGKILL
+    assert 'sending SIGTERM' in out.getvalue() and 'sending SIGKILL' in out.getvalue()
+
+
+def test_stages_stop_in_order():
+    out = io.StringIO()
+    specs = [ProcessSpec('late', [PY, '-c', TRAP], stage=1),
+             ProcessSpec('early', [PY, '-c', TRAP], stage=0)]
+    sup = Supervisor(specs, out=out)
+    sup.start()
+    try:
+        assert wait_output(out, '[late] ready') and wait_output(out, '[early] ready')
+        sup.request_stop()
+    finally:
+        sup.shutdown()
+    text = out.getvalue()
+    assert text.index('[early] got SIGINT') < text.index('[late] got SIGINT')
+
+
+def test_killed_child_is_restarted_with_a_message():
+    out = io.StringIO()
+    sup = Supervisor([ProcessSpec('victim', [PY, '-c', TRAP])],
+                     RestartPolicy(backoff_initial=0.05), out=out)
+    sup.start()
+    try:
+        assert wait_output(out, '[victim] ready')
+        pid = sup.children['victim'].pid
+        sup.children['victim'].proc.send_signal(signal.SIGKILL)
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline and sup.children['victim'].starts < 2:
+            sup.poll()
+            time.sleep(0.02)
+        assert sup.children['victim'].starts == 2
+        assert sup.children['victim'].pid != pid
+        assert f'victim (pid {pid}) killed by SIGKILL; restarting in 0.05 s' in out.getvalue()
+        assert 'restarting victim (restart 1)' in out.getvalue()
+    finally:
+        sup.shutdown()
+    assert sup.exit_code() == 0
+
+
+def test_unique_names_required():
+    with pytest.raises(ValueError):
+        Supervisor([ProcessSpec('x', [PY]), ProcessSpec('x', [PY])])
+
+
+def test_children_die_with_a_killed_supervisor(tmp_path):
+    import psutil
+    script = tmp_path / 'sup.py'
+    script.write_text('\n'.join([
+        'import sys',
+        f'sys.path.insert(0, {str(TEST_ROOT)!r})',
+        'from hubo_bringup.supervisor import ProcessSpec, Supervisor',
+        f"Supervisor([ProcessSpec('a', [sys.executable, '-c', {TRAP!r}])]).run()", '']))
+    proc = subprocess.Popen([PY, str(script)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == '[a] ready'
+        (child,) = psutil.Process(proc.pid).children()
+        proc.kill()
+        proc.wait(timeout=5.0)
+        child.wait(timeout=5.0)       # SIGTERM from the parent's death (raises if still alive)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
