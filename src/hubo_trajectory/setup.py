@@ -27,5 +27,8 @@ setup(
             'trajectory_node = hubo_trajectory.node:main',
             'gait_plot = hubo_trajectory.gait_plot:main',
         ],
+        'hubo.cli': [
+            'play = hubo_trajectory.cli:register',
+        ],
     },
 )

@@ -27,5 +27,8 @@ setup(
             'vibration_node = hubo_vibration.node:main',
             'vibration_plot = hubo_vibration.plot:main',
         ],
+        'hubo.cli': [
+            'disturb = hubo_vibration.cli:register',
+        ],
     },
 )

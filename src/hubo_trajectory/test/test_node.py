@@ -159,3 +159,21 @@ def test_parameters_are_validated_and_unreachable_kick_refused(ros):
     n = len(ros['states'])
     ros['spin'](0.3)
     assert len(ros['states']) > n, 'still publishing after a refused request'
+
+
+def test_hubo_cli_play_subcommand(ros):
+    """``hubo play`` (registered through the hubo.cli entry point) reaches the node."""
+    import subprocess
+    import sys
+
+    from hubo_kinematics.testing import child_env
+    cmd = [sys.executable, '-c', 'import sys; from hubo_kinematics.cli import main; '
+           'sys.exit(main(sys.argv[1:]))']
+    ok = subprocess.run(cmd + ['play', 'stand'], env=child_env('hubo_trajectory.node'),
+                        capture_output=True, text=True, timeout=60)
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    assert 'success: true' in ok.stdout
+    bad = subprocess.run(cmd + ['play', 'moonwalk'], env=child_env('hubo_trajectory.node'),
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 1, bad.stdout + bad.stderr
+    assert 'success: false' in bad.stdout and 'moonwalk' in bad.stdout

@@ -157,3 +157,23 @@ def test_reference_and_swing_leg_follow_joint_states(probe):
         np.testing.assert_allclose(closed[-1], [0.0, 0.0], atol=1e-12)
     finally:
         assert probe.set_param('swing_leg', 'auto').successful
+
+
+def test_hubo_cli_disturb_subcommand(probe):
+    """``hubo disturb`` (registered through the hubo.cli entry point) reaches the node."""
+    import subprocess
+    import sys
+
+    from hubo_kinematics.testing import child_env
+    cmd = [sys.executable, '-c', 'import sys; from hubo_kinematics.cli import main; '
+           'sys.exit(main(sys.argv[1:]))']
+    ok = subprocess.run(cmd + ['disturb', '0.01', '--axis', 'roll'],
+                        env=child_env('hubo_vibration.node'), capture_output=True, text=True,
+                        timeout=60)
+    assert ok.returncode == 0, ok.stdout + ok.stderr
+    assert 'success: true' in ok.stdout
+    bad = subprocess.run(cmd + ['disturb', '0.01', '--axis', 'yaw'],
+                         env=child_env('hubo_vibration.node'), capture_output=True, text=True,
+                         timeout=60)
+    assert bad.returncode == 1, bad.stdout + bad.stderr
+    assert 'success: false' in bad.stdout
