@@ -136,15 +136,17 @@ class SuiteClient:
         self.services = [s for k in keys for s in NODES[k].services]
         self.clients = {}
         from hubo_interfaces.srv import PlayMotion
+        from hubo_kinematics.ros_common import SERVICE_QOS
         self.PlayMotion = PlayMotion
         if 'trajectory' in keys:
-            self.play_client = self.node.create_client(PlayMotion, '/hubo/play_motion')
+            self.play_client = self.node.create_client(PlayMotion, '/hubo/play_motion',
+                                                       qos_profile=SERVICE_QOS)
         else:
             self.play_client = None
         from hubo_interfaces.srv import InjectDisturbance
         self.InjectDisturbance = InjectDisturbance
         self.disturb_client = self.node.create_client(
-            InjectDisturbance, '/hubo/vibration/inject_disturbance') \
+            InjectDisturbance, '/hubo/vibration/inject_disturbance', qos_profile=SERVICE_QOS) \
             if 'vibration' in keys else None
         self._future = None
         self._future_t = None

@@ -42,12 +42,14 @@ def call_service(srv_type, name, request, wait_timeout=10.0, call_timeout=30.0):
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
 
+    from .ros_common import SERVICE_QOS
+
     rclpy.init()
     node = rclpy.create_node(f'hubo_cli_{os.getpid()}')
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
-        client = node.create_client(srv_type, name)
+        client = node.create_client(srv_type, name, qos_profile=SERVICE_QOS)
         if not client.wait_for_service(timeout_sec=wait_timeout):
             raise ServiceUnavailable(
                 f'service {name} not available after {wait_timeout:g} s: is the node running '

@@ -40,7 +40,7 @@ from . import frames, ik
 from .exceptions import InvalidRequest, KinematicsError, UnreachableTarget
 from .kinematics import get_leg
 from .model import load_model
-from .ros_common import run_node, seconds_to_duration
+from .ros_common import run_node, seconds_to_duration, SERVICE_QOS
 from .scalar import scalar_leg
 
 # name: (default, description, (min, max)); integers when the default is an int.
@@ -78,8 +78,10 @@ class KinematicsNode(Node):
         for name, (default, text, bounds) in PARAMETERS.items():
             self.declare_parameter(name, default, _descriptor(name, default, text, bounds))
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.create_service(ComputeFK, '/hubo/compute_fk', self._guarded(self._compute_fk))
-        self.create_service(SolveIK, '/hubo/solve_ik', self._guarded(self._solve_ik))
+        self.create_service(ComputeFK, '/hubo/compute_fk', self._guarded(self._compute_fk),
+                            qos_profile=SERVICE_QOS)
+        self.create_service(SolveIK, '/hubo/solve_ik', self._guarded(self._solve_ik),
+                            qos_profile=SERVICE_QOS)
         self.get_logger().info('serving /hubo/compute_fk and /hubo/solve_ik')
 
     def _guarded(self, callback):

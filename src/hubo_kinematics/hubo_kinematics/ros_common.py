@@ -20,6 +20,12 @@ PLAN_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                       history=HistoryPolicy.KEEP_LAST,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
+# Services and their clients: rclpy's default queue of 10 requests (and 10 replies per client)
+# drops calls silently when more are waiting, which 8 concurrent clients of the kinematics node
+# did (bench/load_services: 21 of 4,000 lost at depth 10, 0 of 6,000 at depth 1000).
+SERVICE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                         history=HistoryPolicy.KEEP_LAST)
+
 SPIN_PERIOD_S = 0.2
 
 

@@ -3,6 +3,7 @@
 import time
 
 from hubo_interfaces.srv import PlayMotion
+from hubo_kinematics.ros_common import SERVICE_QOS
 import rclpy
 
 SERVICE = '/hubo/play_motion'
@@ -19,7 +20,7 @@ def play_motion(node, motion, loop=False, speed=1.0, timeout=10.0, executor=None
     request is not an exception: check ``response.success`` and ``response.message``.
     """
     deadline = time.monotonic() + timeout
-    client = node.create_client(PlayMotion, SERVICE)
+    client = node.create_client(PlayMotion, SERVICE, qos_profile=SERVICE_QOS)
     own = executor is None
     if own:
         executor = rclpy.executors.SingleThreadedExecutor()

@@ -30,7 +30,8 @@ import os
 from builtin_interfaces.msg import Duration as DurationMsg, Time as TimeMsg
 from hubo_interfaces.srv import PlayMotion
 from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import PLAN_QOS, run_node, seconds_to_duration, STREAM_QOS
+from hubo_kinematics.ros_common import (PLAN_QOS, run_node, seconds_to_duration, SERVICE_QOS,
+                                        STREAM_QOS)
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterType, SetParametersResult)
 import rclpy
@@ -88,7 +89,8 @@ class TrajectoryNode(Node):
         self.add_post_set_parameters_callback(self._after_set_parameters)
         self.state_pub = self.create_publisher(JointStateMsg, '/joint_states', STREAM_QOS)
         self.plan_pub = self.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
-        self.create_service(PlayMotion, '/hubo/play_motion', self._on_play_motion)
+        self.create_service(PlayMotion, '/hubo/play_motion', self._on_play_motion,
+                            qos_profile=SERVICE_QOS)
         self.player, self.body_msg = Player(len(self.model.joint_names)), None
         self.msg = JointStateMsg(name=list(self.model.joint_names))
         self.timer, self.grid, self.dropped = None, None, 0

@@ -12,7 +12,7 @@ import time
 
 from hubo_interfaces.srv import InjectDisturbance
 from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import run_node, STREAM_QOS
+from hubo_kinematics.ros_common import run_node, SERVICE_QOS, STREAM_QOS
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor, ParameterType,
                                 SetParametersResult)
@@ -80,7 +80,7 @@ class VibrationNode(Node):
         self.pub_open = self.create_publisher(JointState, '/hubo/vibration/open_loop', STREAM_QOS)
         self.create_subscription(JointState, '/joint_states', self._on_joint_states, STREAM_QOS)
         self.create_service(InjectDisturbance, '/hubo/vibration/inject_disturbance',
-                            self._on_inject)
+                            self._on_inject, qos_profile=SERVICE_QOS)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.create_timer(self.decimation * self.cfg.dt, self._on_tick)
 
