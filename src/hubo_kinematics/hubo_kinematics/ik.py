@@ -152,6 +152,18 @@ def _check_positive(name, value, integer=False):
                              f'got {value!r}')
 
 
+def _check_reach(leg, target, tol):
+    """Raise UnreachableTarget when ``target`` [m] is farther from the hip than the leg reaches."""
+    fast = _fast(leg)
+    # hypot, not a sum of squares: a finite but huge target must not overflow.
+    hip_distance = math.hypot(*(float(t) - h for t, h in zip(target, fast.hip)))
+    if hip_distance > fast.reach + tol:
+        raise UnreachableTarget(
+            f'target out of reach: {hip_distance:.4f} m from the hip centre, the leg reaches at '
+            f'most {fast.reach:.4f} m ({hip_distance - fast.reach:.4f} m too far)',
+            position_error=hip_distance - fast.reach)
+
+
 def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
              timeout=DEFAULT_TIMEOUT, max_iterations=DEFAULT_MAX_ITERATIONS,
              paper_steps=DEFAULT_PAPER_STEPS, rng=None, path_duration=DEFAULT_PATH_DURATION,
@@ -177,8 +189,9 @@ def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
 
     Errors:
         InvalidRequest: bad leg, shapes, NaN/inf, seed outside the limits, bad method/options.
-        UnreachableTarget: (robust) no in-limit solution within ``tol`` found; the message gives
-            the best distance [m]. IKTimeout (a subclass) when the time budget ran out first.
+        UnreachableTarget: the target is beyond the leg's reach (both methods), or (robust) no
+            in-limit solution within ``tol`` was found; the message gives the best distance [m].
+            IKTimeout (a subclass) when the time budget ran out first.
 
     """
     model = model or load_model()
@@ -189,6 +202,7 @@ def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
     if method not in METHODS:
         raise InvalidRequest(f'unknown method {method!r}: expected "" (robust) or "paper"')
     _check_positive('path_duration', path_duration)
+    _check_reach(leg, target, tol)
     if method == METHOD_PAPER:
         _check_positive('paper_steps', paper_steps, integer=True)
         return solve_ik_paper(leg, target, seed, paper_steps, path_duration, tol)
@@ -236,13 +250,6 @@ def _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_dur
     t_start = time.perf_counter()
     fast = _fast(leg)
     tx, ty, tz = (float(v) for v in target)
-    hx, hy, hz = fast.hip
-    hip_distance = math.sqrt((tx - hx) ** 2 + (ty - hy) ** 2 + (tz - hz) ** 2)
-    if hip_distance > fast.reach + tol:
-        raise UnreachableTarget(
-            f'target out of reach: {hip_distance:.4f} m from the hip centre, the leg reaches at '
-            f'most {fast.reach:.4f} m ({hip_distance - fast.reach:.4f} m too far)',
-            position_error=hip_distance - fast.reach)
     lower, upper = fast.lower, fast.upper
     ref = [float(v) for v in seed]
     tol2 = tol * tol

@@ -113,13 +113,13 @@ def test_robust_solves_the_demo_inside_the_limits():
     assert res.position_error < TOL and res.within_limits
 
 
-@pytest.mark.parametrize('target, match', [
-    ([0.0, 0.0, -3.0], 'out of reach'),
-    ([2.0, 0.0, 0.0], 'out of reach'),
-])
-def test_unreachable_far_targets(target, match):
-    with pytest.raises(UnreachableTarget, match=match) as info:
-        ik.solve_ik('right', target)
+@pytest.mark.parametrize('method', ['robust', 'paper'])
+@pytest.mark.parametrize('target', [[0.0, 0.0, -3.0], [2.0, 0.0, 0.0], [1e10, 0.0, 0.0],
+                                    [1e300, -1e300, 0.0]])
+def test_unreachable_far_targets(target, method):
+    # Both methods refuse a target beyond the leg's length (huge ones without overflow).
+    with pytest.raises(UnreachableTarget, match='out of reach') as info:
+        ik.solve_ik('right', target, method=method)
     assert info.value.position_error > 0.5
 
 

@@ -272,6 +272,13 @@ def plan_motion(name, settings=None, model=None, current=None, loop=False, speed
     lower, upper = joint_limits(model)
     body = BODIES[name](model, s, interp, scale)
     start = body[0].evaluate([0.0])[0][0]
+    # Bound the plan's length before any sampling: the blend's limit check samples it on a fine
+    # grid, so a tiny speed would otherwise stall the caller for seconds before being refused.
+    longest = sum(seg.duration for seg in body) + (
+        s['blend_duration'] * scale if current is not None else 0.0)
+    if longest / s['plan_dt'] > MAX_PLAN_POINTS:
+        raise PlanError(f'{name}: {longest:.1f} s at plan_dt {s["plan_dt"]} s exceeds '
+                        f'{MAX_PLAN_POINTS} plan points; raise plan_dt or shorten the motion')
     blend = None
     if current is not None:
         current = JointState(*(np.asarray(v, dtype=float)
@@ -283,8 +290,5 @@ def plan_motion(name, settings=None, model=None, current=None, loop=False, speed
     segments = ([blend] if blend is not None else []) + body
     plan = Plan(model.joint_names, segments, name=name, loop=loop,
                 loop_from=len(segments) - len(body))
-    if plan.duration / s['plan_dt'] > MAX_PLAN_POINTS:
-        raise PlanError(f'{name}: {plan.duration:.1f} s at plan_dt {s["plan_dt"]} s exceeds '
-                        f'{MAX_PLAN_POINTS} plan points; raise plan_dt or shorten the motion')
     plan.check(lower, upper, min(s['plan_dt'], CHECK_DT))
     return plan
