@@ -65,6 +65,9 @@ def build_parser():
                    help='restarts in a row before a node has failed for good')
     p.add_argument('--module', action='append', default=[], metavar='NODE=MODULE',
                    help='run MODULE instead of hubo_<pkg>.node for NODE (tests, alternatives)')
+    p.add_argument('--static-peers', default='', metavar='ADDR[,ADDR]',
+                   help='for a suite split over machines: addresses of the other machines '
+                        '(discovery stays unicast: localhost plus these peers)')
     p.add_argument('--disturbance', type=float, default=0.0, metavar='RAD',
                    help='at the start of each motion, displace both swing-leg hip axes of the '
                         'vibration plant by RAD [rad] so that the damping shows (0: off)')
@@ -251,7 +254,12 @@ def run(args):
     if args.domain_id is not None:
         os.environ['ROS_DOMAIN_ID'] = str(args.domain_id)
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    env = child_environment()
+    peers = [a.strip() for a in args.static_peers.split(',') if a.strip()]
+    env = child_environment(static_peers=peers)
+    if peers:
+        os.environ['ROS_STATIC_PEERS'] = ';'.join(peers)
+    else:
+        os.environ.pop('ROS_STATIC_PEERS', None)
     playlist = Playlist(motions, args.duration, args.once, args.speed) if motions else None
 
     restarted = []

@@ -132,9 +132,13 @@ def node_command(module, node_name, params_file, extra_ros_args=(), python=None)
     return cmd + list(extra_ros_args)
 
 
-def child_environment(domain_id=None, base=None):
+def child_environment(domain_id=None, base=None, static_peers=None):
     """
     Environment for the children: LOCALHOST discovery always, the domain id when given.
+
+    ``static_peers`` (addresses of the machines running the rest of a split suite) is the only
+    way beyond this machine: discovery then goes to 127.0.0.1 and those addresses, never
+    multicast (see docs/distributed.md).
 
     The source tree of every suite package found on ``sys.path`` is kept on PYTHONPATH, so the
     children run the same code as this process.
@@ -142,6 +146,8 @@ def child_environment(domain_id=None, base=None):
     env = dict(os.environ if base is None else base)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     env.pop('ROS_STATIC_PEERS', None)
+    if static_peers:
+        env['ROS_STATIC_PEERS'] = ';'.join(static_peers)
     if domain_id is not None:
         env['ROS_DOMAIN_ID'] = str(int(domain_id))
     env['PYTHONUNBUFFERED'] = '1'
