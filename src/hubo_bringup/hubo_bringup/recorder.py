@@ -15,12 +15,14 @@ the recorder started is recorded too. ``offered_qos_profiles`` in the bag are th
 QoS as discovered (falling back to the suite's known QoS), so ``ros2 bag play`` replays the plans
 latched.
 
-Parameters: ``bag_path`` (string, required: a path that does not exist yet), ``topics``
-(string array; suite topics by default, others typed from the ROS graph), ``flush_period`` [s].
+Parameters: ``bag_path`` (string, required; when it exists, e.g. after a crash and restart,
+the first free ``<bag_path>_N`` is used), ``topics`` (string array; suite topics by default,
+others typed from the ROS graph), ``flush_period`` [s].
 """
 
 import importlib
 import json
+import os
 import signal
 import sys
 import time
@@ -54,13 +56,28 @@ def to_bag_qos(profile):
                keep_all=profile.history == HistoryPolicy.KEEP_ALL)
 
 
+def free_bag_path(path):
+    """
+    Return ``path``, or ``path_1``, ``path_2``, ... (the first that does not exist yet).
+
+    >>> free_bag_path('/nonexistent/hubo_bag')
+    '/nonexistent/hubo_bag'
+    """
+    candidate, n = str(path), 0
+    while os.path.exists(candidate):
+        n += 1
+        candidate = f'{path}_{n}'
+    return candidate
+
+
 class Recorder(Node):
     """Subscribe to the topics raw and append every message to the bag."""
 
     def __init__(self, **kwargs):
         super().__init__(RECORDER.name, **kwargs)
         self.declare_parameter('bag_path', '', ParameterDescriptor(
-            description='Directory of the bag to write; must not exist yet.', read_only=True))
+            description='Directory of the bag to write (if it exists: the first free '
+                        '<bag_path>_N).', read_only=True))
         self.declare_parameter('topics', [t.name for t in TOPICS], ParameterDescriptor(
             description='Topics to record (suite topics are typed in advance, others from the '
                         'ROS graph).', read_only=True))
@@ -71,6 +88,10 @@ class Recorder(Node):
         path = self.get_parameter('bag_path').value
         if not path:
             raise ValueError('parameter bag_path is required')
+        path = free_bag_path(path)
+        if path != self.get_parameter('bag_path').value:
+            # A restart after a crash: the first part stays readable with hubo-report --recover.
+            self.get_logger().warning(f'bag_path exists (restarted?): recording to {path}')
         self.bag = BagWriter(path, make_typestore()).create()
         self.topics = list(self.get_parameter('topics').value)
         self._subs = {}

@@ -50,8 +50,10 @@ class RestartPolicy:
     """
 
     max_restarts: int = 5
-    backoff_initial: float = 0.5
-    backoff_factor: float = 2.0
+    # A first restart after 0.1 s: a crashed node is back as soon as Python and DDS allow
+    # (bench/faults); repeated failures back off to 0.3, 0.9, 2.7 and 8 s.
+    backoff_initial: float = 0.1
+    backoff_factor: float = 3.0
     backoff_max: float = 8.0
     stable_after: float = 10.0
 

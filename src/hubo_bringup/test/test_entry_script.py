@@ -109,6 +109,7 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
     run = Run('--record', str(bag))
     try:
         assert run.wait_line('playing walk:', 40.0), run.text
+        time.sleep(1.0)                       # some of the walk recorded before the kill
         victim = run.child('hubo_trajectory')
         assert victim is not None
         t_kill = time.time()

@@ -4,6 +4,7 @@ import json
 import signal
 import subprocess
 import sys
+import time
 
 from hubo_bringup.bag import read_messages
 from hubo_kinematics.ros_common import PLAN_QOS, STREAM_QOS
@@ -90,11 +91,22 @@ def test_records_every_message_and_closes_on_sigint(ros, tmp_path):
     assert topics['/joint_states']['message_count'] == N_MESSAGES
 
 
-def test_refuses_an_existing_bag(tmp_path):
+def test_an_existing_bag_is_kept_and_the_next_free_path_used(tmp_path):
+    # What a recorder restarted after a crash finds: its own unfinished bag.
     (tmp_path / 'bag').mkdir()
-    proc = subprocess.run(
+    (tmp_path / 'bag_1').mkdir()
+    proc = subprocess.Popen(
         [sys.executable, '-m', 'hubo_bringup.recorder', '--ros-args', '-p',
          f'bag_path:={tmp_path / "bag"}'], env=child_env('hubo_bringup.recorder'),
-        capture_output=True, text=True, timeout=30.0)
-    assert proc.returncode == 2
-    assert 'exists already' in proc.stderr
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline and not (tmp_path / 'bag_2').exists():
+            time.sleep(0.1)
+    finally:
+        proc.send_signal(signal.SIGINT)
+        out, _ = proc.communicate(timeout=30.0)
+    assert proc.returncode == 0, out
+    assert f'recording to {tmp_path / "bag_2"}' in out
+    assert (tmp_path / 'bag_2' / 'metadata.yaml').is_file()
+    assert not any((tmp_path / 'bag').iterdir())
