@@ -22,7 +22,10 @@ arguments: nothing here reads a clock.
 Blend-in: a Hermite segment from the current (q, qd[, qdd]) to the body's first pose at rest in
 ``blend_duration`` (the cubic matches position and velocity, the quintic the acceleration too);
 if it would leave the joint limits (a fast current velocity toward a limit) it is retried with
-half and a quarter of the duration, then refused. No blend when the robot already rests there.
+half and a quarter of the duration; if those leave the limits too, the robot first brakes to rest
+inside the limits (a cubic in both interpolation modes, so the quintic's acceleration jumps
+there) and then blends rest to rest. Refused only when a joint is at a limit and still moving
+toward it. No blend when the robot already rests there.
 
 ``speed`` divides every duration (1.0 = nominal). Every plan is checked for NaN and against the
 joint limits on a fine time grid before it is returned: an impossible request raises
@@ -216,26 +219,62 @@ BODIES = {'stand': _stand_body, 'swing': _swing_body, 'kick': _kick_body, 'walk'
 assert tuple(BODIES) == MOTIONS
 
 
-def blend_segment(current, start, duration, interp, lower, upper):
+def brake_segment(current, duration, lower, upper):
     """
-    Hermite segment from ``current`` (JointState) to rest at ``start`` (12,) [rad].
+    Cubic from ``current`` (JointState) to rest, each joint monotonic and inside [lower, upper].
 
-    Returns None when the robot already rests at ``start``. Tries ``duration`` [s], then half
-    and a quarter of it if the blend would leave [lower, upper]; raises PlanError otherwise.
+    A cubic from (q0, v0) to rest at q1 = q0 + v0 T / 3 never passes q1 (its velocity keeps the
+    sign of v0 and reaches zero at T), so T is the largest duration <= ``duration`` [s] for
+    which every q1 stays inside the limits: T = min(duration, 3 d_j / |v0_j|) over the joints
+    moving toward a limit at distance d_j. Returns None when T would be 0.
+
+    >>> seg = brake_segment(JointState(np.array([0.1]), np.array([-1.0]), np.zeros(1)), 1.0,
+    ...                     np.array([0.0]), np.array([1.0]))
+    >>> round(seg.duration, 6), np.round(seg.evaluate([seg.duration])[0][0], 9).tolist()
+    (0.3, [0.0])
+    """
+    q0, v0 = current.q, current.qd
+    room = np.where(v0 < 0.0, q0 - lower, upper - q0)
+    moving = np.abs(v0) > REST_TOL
+    limit = np.min(3.0 * room[moving] / np.abs(v0[moving]), initial=duration)
+    T = min(duration, float(limit))
+    if not T > 0.0:
+        return None
+    return HermiteSegment.between(q0, q0 + v0 * T / 3.0, T, v0=v0, label='brake')
+
+
+def blend_segments(current, start, duration, interp, lower, upper):
+    """
+    Segments from ``current`` (JointState) to rest at ``start`` (12,) [rad]: a smooth blend.
+
+    Returns [] when the robot already rests at ``start``. Tries one Hermite blend of
+    ``duration`` [s], then half and a quarter of it; if each would leave [lower, upper] (moving
+    fast toward a limit, e.g. a knee returning to 0), brakes to rest inside the limits first
+    (:func:`brake_segment`) and then blends rest to rest, which stays inside the box. Raises
+    PlanError only when no braking is possible (at a limit and still moving toward it).
     """
     if (np.max(np.abs(current.q - start)) <= REST_TOL
             and np.max(np.abs(current.qd)) <= REST_TOL
             and (interp is Interpolation.CUBIC or np.max(np.abs(current.qdd)) <= REST_TOL)):
-        return None
+        return []
     for factor in BLEND_RETRY:
         segment = HermiteSegment.between(current.q, start, duration * factor, v0=current.qd,
                                          acc0=current.qdd, interpolation=interp, label='blend')
-        n = max(2, int(math.ceil(segment.duration / CHECK_DT)) + 1)
-        q = segment.evaluate(np.linspace(0.0, segment.duration, n))[0]
-        if np.all(q >= lower - 1e-12) and np.all(q <= upper + 1e-12):
-            return segment
-    raise PlanError('cannot blend from the current state to the motion start inside the joint '
-                    'limits (current velocity too high toward a limit)')
+        if _inside(segment, lower, upper):
+            return [segment]
+    brake = brake_segment(current, duration, lower, upper)
+    if brake is None or not _inside(brake, lower, upper):
+        raise PlanError('cannot blend from the current state to the motion start inside the '
+                        'joint limits (moving toward a limit it is already at)')
+    stop = brake.evaluate([brake.duration])[0][0]
+    rest = JointState(stop, np.zeros_like(stop), np.zeros_like(stop))
+    return [brake] + blend_segments(rest, start, duration, interp, lower, upper)
+
+
+def _inside(segment, lower, upper):
+    n = max(2, int(math.ceil(segment.duration / CHECK_DT)) + 1)
+    q = segment.evaluate(np.linspace(0.0, segment.duration, n))[0]
+    return bool(np.all(q >= lower - 1e-12) and np.all(q <= upper + 1e-12))
 
 
 def plan_motion(name, settings=None, model=None, current=None, loop=False, speed=1.0):
@@ -275,19 +314,20 @@ def plan_motion(name, settings=None, model=None, current=None, loop=False, speed
     # Bound the plan's length before any sampling: the blend's limit check samples it on a fine
     # grid, so a tiny speed would otherwise stall the caller for seconds before being refused.
     longest = sum(seg.duration for seg in body) + (
-        s['blend_duration'] * scale if current is not None else 0.0)
+        2.0 * s['blend_duration'] * scale if current is not None else 0.0)  # brake + blend
     if longest / s['plan_dt'] > MAX_PLAN_POINTS:
         raise PlanError(f'{name}: {longest:.1f} s at plan_dt {s["plan_dt"]} s exceeds '
                         f'{MAX_PLAN_POINTS} plan points; raise plan_dt or shorten the motion')
-    blend = None
+    blend = []
     if current is not None:
         current = JointState(*(np.asarray(v, dtype=float)
                                for v in (current.q, current.qd, current.qdd)))
         if not all(np.all(np.isfinite(v)) and v.shape == start.shape
                    for v in (current.q, current.qd, current.qdd)):
             raise PlanError(f'current state must be {start.size} finite values per field')
-        blend = blend_segment(current, start, s['blend_duration'] * scale, interp, lower, upper)
-    segments = ([blend] if blend is not None else []) + body
+        blend = blend_segments(current, start, s['blend_duration'] * scale, interp, lower,
+                               upper)
+    segments = blend + body
     plan = Plan(model.joint_names, segments, name=name, loop=loop,
                 loop_from=len(segments) - len(body))
     plan.check(lower, upper, min(s['plan_dt'], CHECK_DT))

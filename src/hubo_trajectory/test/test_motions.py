@@ -213,9 +213,32 @@ def test_blend_that_would_leave_limits_is_shortened_or_refused():
     toward = JointState(q, np.full(12, 0.5), np.zeros(12))
     plan = plan_motion('stand', {'blend_duration': 1.0}, current=toward)
     assert plan.segments[0].duration < 1.0  # retried shorter, still inside the limits
-    hopeless = JointState(q, np.full(12, 50.0), np.zeros(12))
+    hopeless = JointState(UPPER.copy(), np.full(12, 0.5), np.zeros(12))  # at the limits, moving on
     with pytest.raises(PlanError, match='blend'):
         plan_motion('stand', current=hopeless)
+
+
+@pytest.mark.parametrize('interp', ['cubic', 'quintic'])
+def test_a_fast_approach_to_a_limit_brakes_first_then_blends(interp):
+    # A knee returning toward 0 (its lower limit) fast: every direct blend to the swing start
+    # (knee 0) would overshoot below 0, so the plan brakes to rest inside the limits first.
+    q = np.zeros(12)
+    qd = np.zeros(12)
+    knees = [3, 9]
+    q[knees], qd[knees] = 0.01, -1.0
+    q[2] = 0.3                   # a left hip pitch away from the start: a blend after the brake
+    current = JointState(q, qd, np.zeros(12))
+    plan = plan_motion('swing', {'interpolation': interp, 'blend_duration': 1.0},
+                       current=current)
+    assert [seg.label for seg in plan.segments[:2]] == ['brake', 'blend']
+    start = plan.sample(0.0)
+    assert np.allclose(start.q[0], q, atol=1e-12) and np.allclose(start.qd[0], qd, atol=1e-12)
+    samples = plan.sample(np.linspace(0.0, plan.duration, 4001))
+    assert np.all(samples.q >= LOWER - 1e-12) and np.all(samples.q <= UPPER + 1e-12)
+    # The brake stops the knees without passing the limit: monotonic, at rest at its end.
+    brake = plan.segments[0]
+    q_end, qd_end, _ = brake.evaluate([brake.duration])
+    assert np.all(q_end[0][knees] >= -1e-12) and np.allclose(qd_end, 0.0, atol=1e-12)
 
 
 def test_plans_are_checked_against_limits():
