@@ -181,21 +181,8 @@ class Bringup:
 
     def child(self, node_name, not_pid=None, timeout=5.0):
         """Find the psutil process of the child started as ``node_name`` (None if none)."""
-        import psutil
-        deadline = time.monotonic() + timeout
-        while True:
-            try:
-                for c in psutil.Process(self.proc.pid).children(recursive=True):
-                    try:
-                        if f'__node:={node_name}' in c.cmdline() and c.pid != not_pid:
-                            return c
-                    except psutil.Error:
-                        pass
-            except psutil.NoSuchProcess:
-                return None
-            if time.monotonic() > deadline:
-                return None
-            time.sleep(0.05)
+        from hubo_kinematics.testing import find_child
+        return find_child(self.proc.pid, node_name, timeout, not_pid)
 
     def interrupt(self, timeout=30.0):
         """SIGINT the entry script; return (exit code, seconds it took to exit)."""
@@ -211,23 +198,8 @@ class Bringup:
 
     def stop(self):
         """Teardown: SIGINT, then SIGKILL of the entry script and of every child, by PID."""
-        import psutil
-        try:
-            tree = psutil.Process(self.proc.pid).children(recursive=True)
-        except psutil.NoSuchProcess:
-            tree = []
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            try:
-                self.proc.wait(timeout=15.0)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-        for child in tree:
-            try:
-                child.kill()
-            except psutil.NoSuchProcess:
-                pass
+        from hubo_kinematics.testing import stop_process_tree
+        stop_process_tree(self.proc)
         self.reader.join(timeout=2.0)
 
 

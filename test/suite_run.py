@@ -1,13 +1,12 @@
 """Helpers of the system tests: run ``hubo-bringup`` as a process and watch its output."""
 
 import os
-import signal
 import subprocess
 import sys
 import threading
 import time
 
-import psutil
+from hubo_kinematics.testing import find_child, stop_process_tree
 
 NODE_MODULES = ('hubo_kinematics.node', 'hubo_trajectory.node', 'hubo_dynamics.node',
                 'hubo_vibration.node')
@@ -64,22 +63,8 @@ class Run:
         return False
 
     def child(self, node_name, timeout=5.0, not_pid=None):
-        """
-        Find the psutil process of the child started as ``node_name`` (None if none).
-
-        Waits up to ``timeout`` [s]: a child just forked shows its command line after exec.
-        """
-        deadline = time.monotonic() + timeout
-        while True:
-            for c in psutil.Process(self.proc.pid).children(recursive=True):
-                try:
-                    if f'__node:={node_name}' in c.cmdline() and c.pid != not_pid:
-                        return c
-                except psutil.NoSuchProcess:
-                    pass
-            if time.monotonic() > deadline:
-                return None
-            time.sleep(0.05)
+        """Find the psutil process of the child started as ``node_name`` (None if none)."""
+        return find_child(self.proc.pid, node_name, timeout, not_pid)
 
     def wait(self, timeout):
         """Wait for the exit (stopping it after ``timeout`` [s]); return the exit code."""
@@ -95,19 +80,4 @@ class Run:
         """Teardown: SIGINT, then SIGKILL of the entry script and every process it started."""
         if self.proc.poll() is not None:
             return self.proc.returncode
-        try:
-            tree = psutil.Process(self.proc.pid).children(recursive=True)
-        except psutil.NoSuchProcess:
-            tree = []
-        self.proc.send_signal(signal.SIGINT)
-        try:
-            self.proc.wait(timeout=grace)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            self.proc.wait()
-        for child in tree:
-            try:
-                child.kill()
-            except psutil.NoSuchProcess:
-                pass
-        return self.proc.returncode
+        return stop_process_tree(self.proc, grace)

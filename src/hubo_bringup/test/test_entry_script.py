@@ -11,6 +11,7 @@ from hubo_bringup.bag import bag_summary, read_messages
 from hubo_bringup.main import bag_path_for, build_parser, build_specs, main
 from hubo_bringup.single_process import node_factory
 from hubo_bringup.suite import NODES
+from hubo_kinematics.testing import find_child, stop_process_tree
 import psutil
 import pytest
 
@@ -45,38 +46,14 @@ class Run:
         return False
 
     def child(self, node_name, timeout=5.0):
-        deadline = time.monotonic() + timeout
-        while True:
-            for c in psutil.Process(self.proc.pid).children(recursive=True):
-                try:
-                    if f'__node:={node_name}' in c.cmdline():
-                        return c
-                except psutil.NoSuchProcess:
-                    pass
-            if time.monotonic() > deadline:
-                return None
-            time.sleep(0.05)
+        return find_child(self.proc.pid, node_name, timeout)
 
     def stop(self, timeout=20.0):
-        try:
-            tree = psutil.Process(self.proc.pid).children(recursive=True)
-        except psutil.NoSuchProcess:
-            tree = []
+        """Wait ``timeout`` [s] for the exit; then SIGINT/SIGKILL it and its children."""
         try:
             return self.proc.wait(timeout=timeout)
         finally:
-            if self.proc.poll() is None:
-                self.proc.send_signal(signal.SIGINT)
-                try:
-                    self.proc.wait(timeout=15.0)
-                except subprocess.TimeoutExpired:
-                    self.proc.kill()
-                    self.proc.wait()
-            for child in tree:
-                try:
-                    child.kill()
-                except psutil.NoSuchProcess:
-                    pass
+            stop_process_tree(self.proc)
             self.reader.join(timeout=2.0)
 
 

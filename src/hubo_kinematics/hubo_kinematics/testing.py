@@ -82,3 +82,55 @@ def wait_for(predicate, timeout, spin=None, period=0.05):
         if spin is None:
             time.sleep(period)
     return bool(predicate())
+
+
+def find_child(parent_pid, node_name, timeout=5.0, not_pid=None):
+    """
+    Return the psutil process below ``parent_pid`` started as ROS node ``node_name``, or None.
+
+    Matches ``__node:=NAME`` in the command line (how hubo-bringup starts its children); skips
+    ``not_pid`` (the one that was just killed). Waits up to ``timeout`` [s]: a child just forked
+    shows its command line only after exec.
+    """
+    import psutil
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            for child in psutil.Process(parent_pid).children(recursive=True):
+                try:
+                    if f'__node:={node_name}' in child.cmdline() and child.pid != not_pid:
+                        return child
+                except psutil.Error:
+                    pass
+        except psutil.NoSuchProcess:
+            return None
+        if time.monotonic() > deadline:
+            return None
+        time.sleep(0.05)
+
+
+def stop_process_tree(proc, grace=15.0):
+    """
+    Teardown of ``proc`` (a Popen) and of every process it started, by PID; return its exit code.
+
+    Sends SIGINT if it still runs, waits ``grace`` [s], then SIGKILL; finally SIGKILLs every
+    descendant that was alive before, so a failed test leaves no node behind.
+    """
+    import psutil
+    try:
+        tree = psutil.Process(proc.pid).children(recursive=True)
+    except psutil.NoSuchProcess:
+        tree = []
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+        try:
+            proc.wait(timeout=grace)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    for child in tree:
+        try:
+            child.kill()
+        except psutil.NoSuchProcess:
+            pass
+    return proc.returncode
