@@ -43,7 +43,7 @@ VICTIMS = tuple(NODE_OUTPUT)
 RESTART_GOAL_S = 2.0
 STALL_GAP_S = 0.1      # [s] a longer gap in a 100-200 Hz stream is reported
 FK_PERIOD_S = 0.05
-FK_TIMEOUT_S = 0.5
+FK_TIMEOUT_S = 1.0
 
 
 def header_stamp_ns(raw):
@@ -80,7 +80,7 @@ class Watcher:
             self.node.create_subscription(JointState, topic, self._cb(self.received[topic]),
                                           qos, raw=True)
         self.fk_answers = []        # receive times [ns] of successful FK answers
-        self._fk_pending = None
+        self._fk_pending = []       # (future, monotonic send time [s])
         if fk:
             from hubo_interfaces.srv import ComputeFK
             from hubo_kinematics.ros_common import SERVICE_QOS
@@ -102,20 +102,29 @@ class Watcher:
         return on_message
 
     def _probe_fk(self):
+        # A request every FK_PERIOD_S whatever became of the earlier ones: a request sent to
+        # the killed server is never answered, and must not delay the first answer of the new
+        # one by more than one period. Unanswered requests are dropped after FK_TIMEOUT_S.
         now = time.monotonic()
-        if self._fk_pending is not None:
-            fut, sent = self._fk_pending
+        pending = []
+        for fut, sent in self._fk_pending:
             if fut.done():
-                res = fut.result()
-                if res is not None and res.success:
-                    self.fk_answers.append(time.time_ns())
-                self._fk_pending = None
-            elif now - sent > FK_TIMEOUT_S:
+                continue                       # counted by _on_fk_answer
+            if now - sent > FK_TIMEOUT_S:
                 fut.cancel()
                 self._fk.remove_pending_request(fut)
-                self._fk_pending = None
-        if self._fk_pending is None and self._fk.service_is_ready():
-            self._fk_pending = (self._fk.call_async(self._fk_req), now)
+            else:
+                pending.append((fut, sent))
+        self._fk_pending = pending
+        if self._fk.service_is_ready():
+            fut = self._fk.call_async(self._fk_req)
+            fut.add_done_callback(self._on_fk_answer)
+            self._fk_pending.append((fut, now))
+
+    def _on_fk_answer(self, fut):
+        res = fut.result() if not fut.cancelled() else None
+        if res is not None and res.success:
+            self.fk_answers.append(time.time_ns())
 
     def _spin(self):
         while not self._stop.is_set() and self.context.ok():
@@ -260,6 +269,7 @@ class Kill:
     t_output: float = None       # first output of the new node seen by the watcher
     t_output_bag: float = None   # first output of the new node in the bag (kinematics: None)
     backoff: float = None        # the delay the supervisor printed [s]
+    standby_pid: int = None      # the warm standby that became the node (None: a cold start)
 
     @property
     def restart_s(self):
@@ -314,19 +324,21 @@ def _wait_output(watcher, topic, t_after, timeout):
 
 
 def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_timeout=60.0,
-                   restart_timeout=10.0, log=None):
+                   restart_timeout=10.0, log=None, bringup_args=()):
     """
     Walk with recording, SIGKILL each of ``victims`` in turn, then SIGINT; the figures.
 
     After each kill: wait (at most ``restart_timeout`` [s]) for the node's output, then
     ``settle`` [s] of running before the next kill; ``tail`` [s] more after the last one.
+    ``bringup_args``: more arguments of the entry script (``--no-standby``: cold restarts).
     """
     log = log or (lambda text: None)
     res = KillNodesResult()
     watcher = Watcher(domain_id)
     run = None
     try:
-        run = Bringup('--motion', 'walk', '--record', str(bag), '--domain-id', str(domain_id))
+        run = Bringup('--motion', 'walk', '--record', str(bag), '--domain-id', str(domain_id),
+                      *bringup_args)
         if run.wait_for(r'playing walk:', ready_timeout) is None:
             raise RuntimeError(f'the suite never played the walk:\n{run.text}')
         if _wait_output(watcher, '/hubo/compute_fk', time.time() - 1.0, 10.0) is None:
@@ -345,6 +357,9 @@ def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_
             m = re.search(rf'{name} \(pid {victim.pid}\) killed by SIGKILL; restarting in '
                           r'([\d.]+) s', run.text)
             k.backoff = float(m.group(1)) if m else None
+            m = re.search(rf'restarting {name} \(restart \d+\) in the warm standby '
+                          r'\(pid (\d+)\)', run.text[run.text.rfind(f'pid {victim.pid}'):])
+            k.standby_pid = int(m.group(1)) if m else None
             new = run.child(name, not_pid=victim.pid)
             k.new_pid = new.pid if new is not None else None
             k.t_output = _wait_output(watcher, NODE_OUTPUT[name], k.t_kill + 0.05,

@@ -7,7 +7,7 @@ recorder-kill run), set at fixture time.
 1. ``hubo-bringup --motion walk --record BAG``; a separate subscriber (own rclpy Context in this
    process, same QoS as the recorder) keeps every stream message and probes /hubo/compute_fk.
    SIGKILL kinematics, trajectory, dynamics, vibration a few seconds apart: the supervisor
-   reports each death, starts the node again, its output resumes (FK answers, /joint_states,
+   reports each death, starts the node again in its warm standby process, its output resumes (FK answers, /joint_states,
    /hubo/joint_torques, /hubo/vibration/state); the bag's gaps longer than a stall lie at the
    kills only and last no longer than that node's restart. Then SIGINT: exit 0, metadata.yaml
    written, every message the separate subscriber got is in the bag (matched by header stamp).
@@ -84,6 +84,8 @@ def test_every_node_is_restarted_and_its_output_resumes(kill_run):
         assert k.t_kill < k.t_reported < k.t_respawn, k
         assert k.backoff == pytest.approx(RestartPolicy().backoff_initial), k  # a first failure
         assert k.new_pid is not None and k.new_pid != k.pid, k
+        # Restarted in the warm standby (hubo_bringup.standby): that process is the node now.
+        assert k.standby_pid is not None and k.new_pid == k.standby_pid, (k, res.text)
         assert k.restart_s is not None and 0.0 < k.restart_s < RESTART_BOUND_S, k
         assert k.watcher_restart_s is not None and k.watcher_restart_s < RESTART_BOUND_S, k
     assert 'failed for good' not in res.text

@@ -20,6 +20,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <!-- PyPI: rosbags (bag writing/reading), matplotlib (report); in requirements.txt -->
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- the warm standby takes its node's command line as process title -->
+  <exec_depend>python3-setproctitle</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
 
   <test_depend>ament_flake8</test_depend>

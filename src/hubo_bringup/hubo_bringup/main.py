@@ -31,6 +31,7 @@ from .suite import child_environment, default_params_file, module_available, MOT
 from .supervisor import ProcessSpec, RestartPolicy, Supervisor
 
 READY_TIMEOUT_S = 60.0
+STANDBY_MODULE = 'hubo_bringup.standby'
 PLAY_RETRY_S = 2.0
 PLAY_ATTEMPTS = 5
 
@@ -63,6 +64,9 @@ def build_parser():
                    help='run all nodes in one process on a MultiThreadedExecutor')
     p.add_argument('--max-restarts', type=int, default=5,
                    help='restarts in a row before a node has failed for good')
+    p.add_argument('--no-standby', action='store_true',
+                   help='restart crashed nodes cold (default: in a warm standby process that '
+                        'has imported the nodes and joined DDS discovery already)')
     p.add_argument('--module', action='append', default=[], metavar='NODE=MODULE',
                    help='run MODULE instead of hubo_<pkg>.node for NODE (tests, alternatives)')
     p.add_argument('--static-peers', default='', metavar='ADDR[,ADDR]',
@@ -115,11 +119,25 @@ def build_specs(keys, params_file, single_process, bag, modules=None):
         for key in keys:
             info = NODES[key]
             module = modules.get(key, info.module)
-            specs.append(ProcessSpec(info.name, node_command(module, info.name, params_file)))
+            specs.append(ProcessSpec(info.name, node_command(module, info.name, params_file),
+                                     warm=True))
     if bag is not None:
         specs.append(ProcessSpec(RECORDER.name, node_command(
             RECORDER.module, RECORDER.name, params_file, ['-p', f'bag_path:={bag}']), stage=1))
     return specs
+
+
+def standby_spec(specs, modules, expect):
+    """
+    Build the warm standby's spec (``python -m hubo_bringup.standby``); None if none is due.
+
+    It preloads ``modules`` and reports ready once the nodes named in ``expect`` are visible.
+    """
+    if not any(s.warm for s in specs):
+        return None
+    cmd = [sys.executable, '-m', STANDBY_MODULE, '--preload', ','.join(modules),
+           '--expect', ','.join(expect)]
+    return ProcessSpec('standby', cmd, restart=True, essential=False)
 
 
 class SuiteClient:
@@ -263,9 +281,14 @@ def run(args):
     playlist = Playlist(motions, args.duration, args.once, args.speed) if motions else None
 
     restarted = []
-    sup = Supervisor(build_specs(keys, params_file, args.single_process, bag, modules),
-                     RestartPolicy(max_restarts=args.max_restarts), base_env=env,
-                     on_start=lambda name, n: restarted.append(name) if n > 1 else None)
+    specs = build_specs(keys, params_file, args.single_process, bag, modules)
+    # Preloading imports a module, i.e. runs its top level: only the suite's own node modules.
+    standby = None if args.no_standby else standby_spec(
+        specs, [modules[k] for k in keys if modules[k] == NODES[k].module],
+        [s.name for s in specs])
+    sup = Supervisor(specs, RestartPolicy(max_restarts=args.max_restarts), base_env=env,
+                     on_start=lambda name, n: restarted.append(name) if n > 1 else None,
+                     standby=standby)
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda s, f: sup.request_stop(s))
 

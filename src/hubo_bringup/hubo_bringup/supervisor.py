@@ -16,6 +16,13 @@ consecutive failure (``backoff_initial`` .. ``backoff_max`` [s]); a child that r
 suite and :meth:`Supervisor.exit_code` is 1. On Linux every child gets SIGTERM should the
 supervisor itself die (``prctl(PR_SET_PDEATHSIG)``), so no node outlives it.
 
+With a ``standby`` spec the supervisor also keeps one warm standby process
+(:mod:`hubo_bringup.standby`): a child whose spec is ``warm`` is restarted by handing its command
+line to the standby (one JSON line on its stdin) instead of spawning it cold, which saves the
+imports and, above all, the DDS discovery of a new participant. A fresh standby is spawned
+``standby_respawn`` [s] later. Without a live standby the restart is cold, as before; a standby
+that keeps failing only turns warm restarts off (it is not ``essential``).
+
 Example (a child that exits at once is restarted twice, then given up)::
 
     >>> import sys
@@ -29,6 +36,7 @@ Example (a child that exits at once is restarted twice, then given up)::
 """
 
 from dataclasses import dataclass, field
+import json
 import os
 import signal
 import subprocess
@@ -84,6 +92,10 @@ class ProcessSpec:
     env: dict = field(default_factory=dict)
     stage: int = 0
     restart: bool = True
+    # May be restarted in the warm standby (``cmd`` is ``python -m module ...``, no extra env).
+    warm: bool = False
+    # Failing for good stops the suite (the standby is not essential).
+    essential: bool = True
 
 
 @dataclass
@@ -141,11 +153,16 @@ class Supervisor:
     """
 
     def __init__(self, specs, policy=None, out=None, base_env=None, stop_timeout=4.0,
-                 kill_timeout=2.0, on_start=None, clock=time.monotonic):
-        names = [s.name for s in specs]
+                 kill_timeout=2.0, on_start=None, clock=time.monotonic, standby=None,
+                 standby_respawn=0.2):
+        names = [s.name for s in specs] + ([standby.name] if standby is not None else [])
         if len(set(names)) != len(names):
             raise ValueError(f'process names must be unique: {names}')
         self.children = {s.name: ChildState(s) for s in specs}
+        self.standby = ChildState(standby) if standby is not None else None
+        self.standby_respawn = float(standby_respawn)
+        self.warm_restarts = 0
+        self._labels = {}     # pid: output prefix (a promoted standby speaks as its node)
         self.policy = policy or RestartPolicy()
         self.out = out if out is not None else sys.stdout
         self.base_env = dict(os.environ if base_env is None else base_env)
@@ -168,9 +185,9 @@ class Supervisor:
             except (ValueError, OSError):
                 pass
 
-    def _pump(self, name, stream):
+    def _pump(self, pid, stream):
         for line in iter(stream.readline, ''):
-            self.say(line.rstrip('\n'), name)
+            self.say(line.rstrip('\n'), self._labels.get(pid, '?'))
         stream.close()
 
     # ---- life cycle ---------------------------------------------------------------------
@@ -182,20 +199,64 @@ class Supervisor:
         child.proc = subprocess.Popen(
             spec.cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
             bufsize=1, start_new_session=True, errors='replace',
+            stdin=subprocess.PIPE if child is self.standby else None,
             preexec_fn=_die_with_parent if sys.platform.startswith('linux') else None)
+        self._labels[child.proc.pid] = spec.name
         child.started_at = self.clock()
         child.starts += 1
         child.restart_at = None
-        child.reader = threading.Thread(target=self._pump, args=(spec.name, child.proc.stdout),
+        child.reader = threading.Thread(target=self._pump,
+                                        args=(child.proc.pid, child.proc.stdout),
                                         daemon=True, name=f'out-{spec.name}')
         child.reader.start()
-        if self.on_start is not None:
+        if self.on_start is not None and child is not self.standby:
             self.on_start(spec.name, child.starts)
 
+    def _promote(self, child):
+        """Restart ``child`` in the warm standby; False when there is none to use."""
+        standby = self.standby
+        if standby is None or not child.spec.warm or child.spec.env or not standby.running:
+            return False
+        try:
+            standby.proc.stdin.write(json.dumps({'cmd': child.spec.cmd}) + '\n')
+            standby.proc.stdin.flush()
+            standby.proc.stdin.close()
+        except (OSError, ValueError):
+            return False
+        pid = standby.proc.pid
+        self._labels[pid] = child.spec.name
+        self.say(f'restarting {child.spec.name} (restart {child.restarts}) in the warm '
+                 f'standby (pid {pid})')
+        child.proc, child.reader = standby.proc, standby.reader
+        child.started_at = self.clock()
+        child.starts += 1
+        child.restart_at = None
+        self.warm_restarts += 1
+        standby.proc, standby.reader = None, None
+        standby.restart_at = self.clock() + self.standby_respawn
+        if self.on_start is not None:
+            self.on_start(child.spec.name, child.starts)
+        return True
+
+    def _tend_standby(self, now):
+        """Reap a standby that died while waiting; spawn a new one when due."""
+        standby = self.standby
+        if standby is None or standby.failed:
+            return
+        if standby.proc is not None and standby.restart_at is None:
+            code = standby.proc.poll()
+            if code is None:
+                return
+            self._on_exit(standby, code, now)
+        if standby.restart_at is not None and now >= standby.restart_at and not standby.failed:
+            self._spawn(standby)
+
     def start(self):
-        """Start every child (in the order given)."""
+        """Start every child (in the order given), then the standby (if any)."""
         for child in self.children.values():
             self._spawn(child)
+        if self.standby is not None:
+            self._spawn(self.standby)
 
     def request_stop(self, signum=signal.SIGINT):
         """Ask for a shutdown; the signal is forwarded to the children. Signal-handler safe."""
@@ -222,8 +283,10 @@ class Supervisor:
                 self._on_exit(child, code, now)
             if child.restart_at is not None and now >= child.restart_at and not child.failed:
                 child.restarts += 1
-                self.say(f'restarting {child.spec.name} (restart {child.restarts})')
-                self._spawn(child)
+                if not self._promote(child):
+                    self.say(f'restarting {child.spec.name} (restart {child.restarts})')
+                    self._spawn(child)
+        self._tend_standby(now)
         return not self.stop_requested
 
     def _on_exit(self, child, code, now):
@@ -235,6 +298,11 @@ class Supervisor:
             child.failures = 0
         child.failures += 1
         how = describe_returncode(code)
+        if not spec.essential and (not spec.restart or
+                                   child.failures > self.policy.max_restarts):
+            child.failed = True
+            self.say(f'{spec.name} {how}: failed for good; going on without it')
+            return
         if not spec.restart or child.failures > self.policy.max_restarts:
             child.failed = True
             self._gave_up.append(spec.name)
@@ -255,10 +323,11 @@ class Supervisor:
         self._stopped = True
         t0 = self.clock()
         signum = self._stop_signal or signal.SIGINT
-        for stage in sorted({c.spec.stage for c in self.children.values()}):
-            group = [c for c in self.children.values() if c.spec.stage == stage and c.running]
+        everyone = list(self.children.values()) + ([self.standby] if self.standby else [])
+        for stage in sorted({c.spec.stage for c in everyone}):
+            group = [c for c in everyone if c.spec.stage == stage and c.running]
             self._stop_group(group, signum)
-        for child in self.children.values():
+        for child in everyone:
             if child.proc is not None and child.reader is not None:
                 child.reader.join(timeout=1.0)
             if child.proc is not None and child.last_returncode is None:
@@ -314,6 +383,8 @@ class Supervisor:
                 'failed' if child.failed else 'stopped')
             extra = f', {child.restarts} restarts' if child.restarts else ''
             parts.append(f'{name} ({state}{extra})')
+        if self.standby is not None and self.standby.running:
+            parts.append(f'standby (pid {self.standby.pid})')
         return ', '.join(parts)
 
 

@@ -43,8 +43,8 @@ def main():
     names = [f'{s}_{j}' for s in 'lr' for j in joints]
 
     class Standin(rclpy.node.Node):
-        def __init__(self):
-            super().__init__('hubo_' + role)
+        def __init__(self, **kwargs):
+            super().__init__('hubo_' + role, **kwargs)
             self.t0 = time.monotonic()
             if role == 'trajectory':
                 self.js = self.create_publisher(JointState, '/joint_states', STREAM_QOS)

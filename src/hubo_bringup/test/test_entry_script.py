@@ -1,6 +1,7 @@
 """hubo-bringup end to end with stand-in nodes: status line, duration, restart, SIGINT, bag."""
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -8,7 +9,7 @@ import threading
 import time
 
 from hubo_bringup.bag import bag_summary, read_messages
-from hubo_bringup.main import bag_path_for, build_parser, build_specs, main
+from hubo_bringup.main import bag_path_for, build_parser, build_specs, main, standby_spec
 from hubo_bringup.single_process import node_factory
 from hubo_bringup.suite import NODES
 from hubo_kinematics.testing import find_child, stop_process_tree
@@ -92,7 +93,13 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
         t_kill = time.time()
         victim.send_signal(signal.SIGKILL)
         assert run.wait_line(f'hubo_trajectory (pid {victim.pid}) killed by SIGKILL', 10.0)
-        assert run.wait_line('restarting hubo_trajectory (restart 1)', 10.0), run.text
+        assert run.wait_line('restarting hubo_trajectory (restart 1) in the warm standby',
+                             10.0), run.text
+        # The standby process became the node: it carries the node's command line now.
+        standby_pid = int(re.search(r'hubo_trajectory \(restart 1\) in the warm standby '
+                                    r'\(pid (\d+)\)', run.text).group(1))
+        new = find_child(run.proc.pid, 'hubo_trajectory', 10.0, not_pid=victim.pid)
+        assert new is not None and new.pid == standby_pid, run.text
         assert run.wait_line('playing walk again', 10.0), run.text
         # The motion is requested again once the new trajectory node is up.
         deadline = time.monotonic() + 30.0
@@ -116,6 +123,24 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
     assert sum(1 for t in stamps if t > t_kill + 0.5) > 50   # the stream came back
     events = [m.data for _, _, m in read_messages(bag, topics={'/hubo/bringup/motion'})]
     assert events == ['walk', 'walk']
+
+
+def test_no_standby_restarts_cold():
+    run = Run('--only', 'dynamics', '--motion', 'none', '--no-standby')
+    try:
+        assert run.wait_line('ready in', 40.0), run.text
+        assert 'standby' not in run.text
+        victim = run.child('hubo_dynamics')
+        victim.send_signal(signal.SIGKILL)
+        assert run.wait_line('restarting hubo_dynamics (restart 1)', 10.0), run.text
+        new = find_child(run.proc.pid, 'hubo_dynamics', 10.0, not_pid=victim.pid)
+        assert new is not None and new.cmdline()[1:3] == ['-m', 'standin_node']
+        assert 'warm standby' not in run.text
+        run.proc.send_signal(signal.SIGINT)
+        assert run.stop(timeout=20.0) == 0, run.text
+    finally:
+        if run.proc.poll() is None:
+            run.stop(timeout=1.0)
 
 
 def test_a_node_that_never_starts_fails_for_good(tmp_path):
@@ -156,6 +181,13 @@ def test_specs_command_lines(tmp_path):
     single = build_specs(['kinematics', 'dynamics'], params, True, None)
     assert len(single) == 1 and single[0].cmd[1:5] == [
         '-m', 'hubo_bringup.single_process', '--nodes', 'kinematics,dynamics']
+    # Nodes may restart in the warm standby; the recorder and the single process do not.
+    assert [s.warm for s in specs] == [True, True, False] and not single[0].warm
+    standby = standby_spec(specs, ['hubo_kinematics.node'], ['hubo_kinematics', 'hubo_recorder'])
+    assert standby.cmd[1:] == ['-m', 'hubo_bringup.standby', '--preload', 'hubo_kinematics.node',
+                               '--expect', 'hubo_kinematics,hubo_recorder']
+    assert standby.restart and not standby.essential
+    assert standby_spec(single, [], []) is None
 
 
 def test_bag_path_for_existing_dir_gets_a_new_bag(tmp_path):

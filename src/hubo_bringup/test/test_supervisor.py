@@ -203,3 +203,104 @@ def test_children_die_with_a_killed_supervisor(tmp_path):
     finally:
         if proc.poll() is None:
             proc.kill()
+
+
+# A fake warm standby: announces itself, takes one JSON command line from stdin and "becomes"
+# it (prints its last argument), then runs like TRAP; exits 0 at end of input or on a signal.
+FAKE_STANDBY = textwrap.dedent("""
+    import json, signal, sys, time
+    def bye(signum, frame):
+        sys.exit(0)
+    signal.signal(signal.SIGINT, bye)
+    signal.signal(signal.SIGTERM, bye)
+    print('standby waiting', flush=True)
+    line = sys.stdin.readline()
+    if not line:
+        sys.exit(0)
+    print('became', json.loads(line)['cmd'][-1], flush=True)
+    while True:
+        time.sleep(0.01)
+""")
+
+
+def standby_spec(code=FAKE_STANDBY):
+    return ProcessSpec('standby', [PY, '-c', code], essential=False)
+
+
+def poll_until(sup, condition, timeout=10.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and not condition():
+        sup.poll()
+        time.sleep(0.02)
+    return condition()
+
+
+def test_warm_restart_hands_the_command_line_to_the_standby_and_spawns_a_new_one():
+    out = io.StringIO()
+    spec = ProcessSpec('victim', [PY, '-c', TRAP, 'as-victim'], warm=True)
+    sup = Supervisor([spec], RestartPolicy(backoff_initial=0.05), out=out,
+                     standby=standby_spec(), standby_respawn=0.05)
+    sup.start()
+    try:
+        assert wait_output(out, '[victim] ready') and wait_output(out, '[standby] standby waiting')
+        victim, standby_pid = sup.children['victim'].pid, sup.standby.pid
+        sup.children['victim'].proc.send_signal(signal.SIGKILL)
+        assert poll_until(sup, lambda: sup.children['victim'].starts == 2)
+        # The standby process is the node now; its output carries the node's name.
+        assert sup.children['victim'].pid == standby_pid != victim
+        assert wait_output(out, '[victim] became as-victim'), out.getvalue()
+        assert (f'restarting victim (restart 1) in the warm standby (pid {standby_pid})'
+                in out.getvalue())
+        assert sup.warm_restarts == 1
+        # A fresh standby replaces the one used.
+        assert poll_until(sup, lambda: sup.standby.running and sup.standby.pid != standby_pid)
+        assert sup.standby.starts == 2 and sup.standby.restarts == 0
+        assert 'standby (pid' in sup.status()
+        # The restarted node is supervised like any child: killed again, it goes warm again.
+        second = sup.standby.pid
+        sup.children['victim'].proc.send_signal(signal.SIGKILL)
+        assert poll_until(sup, lambda: sup.children['victim'].starts == 3)
+        assert sup.children['victim'].pid == second and sup.warm_restarts == 2
+    finally:
+        took = sup.shutdown()
+    assert sup.exit_code() == 0 and took < 5.0
+    assert not sup.standby.running and not sup.children['victim'].running
+
+
+def test_restart_is_cold_without_a_live_standby_or_for_a_cold_spec():
+    out = io.StringIO()
+    specs = [ProcessSpec('warm', [PY, '-c', TRAP], warm=True),
+             ProcessSpec('cold', [PY, '-c', TRAP])]
+    # A standby that dies at once, every time: warm restarts are off after max_restarts.
+    sup = Supervisor(specs, RestartPolicy(backoff_initial=0.02, max_restarts=2), out=out,
+                     standby=standby_spec('raise SystemExit(5)'))
+    sup.start()
+    try:
+        assert poll_until(sup, lambda: sup.standby.failed)
+        assert 'standby exit code 5: failed for good; going on without it' in out.getvalue()
+        assert not sup.stop_requested and sup.exit_code() == 0    # not essential
+        assert wait_output(out, '[warm] ready') and wait_output(out, '[cold] ready')
+        for name in ('warm', 'cold'):
+            sup.children[name].proc.send_signal(signal.SIGKILL)
+        assert poll_until(sup, lambda: all(c.starts == 2 for c in sup.children.values()))
+        assert 'restarting warm (restart 1)\n' in out.getvalue()
+        assert 'restarting cold (restart 1)\n' in out.getvalue()
+        assert sup.warm_restarts == 0
+    finally:
+        sup.shutdown()
+    assert sup.exit_code() == 0
+
+
+def test_cold_spec_does_not_use_the_standby():
+    out = io.StringIO()
+    sup = Supervisor([ProcessSpec('cold', [PY, '-c', TRAP])], RestartPolicy(backoff_initial=0.02),
+                     out=out, standby=standby_spec())
+    sup.start()
+    try:
+        assert wait_output(out, '[cold] ready') and wait_output(out, '[standby] standby waiting')
+        standby_pid = sup.standby.pid
+        sup.children['cold'].proc.send_signal(signal.SIGKILL)
+        assert poll_until(sup, lambda: sup.children['cold'].starts == 2)
+        assert sup.children['cold'].pid != standby_pid and sup.standby.pid == standby_pid
+    finally:
+        sup.shutdown()

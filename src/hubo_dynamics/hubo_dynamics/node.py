@@ -43,8 +43,8 @@ def _range(lo, hi):
 
 class DynamicsNode(Node):
 
-    def __init__(self):
-        super().__init__('hubo_dynamics')
+    def __init__(self, **kwargs):
+        super().__init__('hubo_dynamics', **kwargs)
         self._model = load_model()
         self._names = self._model.joint_names
         self._index = {name: i for i, name in enumerate(self._names)}

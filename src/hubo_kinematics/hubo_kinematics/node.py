@@ -72,8 +72,8 @@ def _descriptor(name, default, text, bounds):
 class KinematicsNode(Node):
     """Thin shell: messages and parameters in, core calls, messages out."""
 
-    def __init__(self):
-        super().__init__('hubo_kinematics')
+    def __init__(self, **kwargs):
+        super().__init__('hubo_kinematics', **kwargs)
         self.model = load_model()
         for name, (default, text, bounds) in PARAMETERS.items():
             self.declare_parameter(name, default, _descriptor(name, default, text, bounds))

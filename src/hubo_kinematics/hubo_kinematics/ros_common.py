@@ -5,6 +5,7 @@ This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 """
 
 import signal
+import sys
 
 import numpy as np
 import rclpy
@@ -78,15 +79,59 @@ def spin_until_shutdown(node, executor=None):
             rclpy.try_shutdown()
 
 
+# Filled by hubo_bringup.standby (a warm standby process about to become a node): rclpy is
+# initialised already and this placeholder node holds the process's DDS participant, which the
+# rest of the suite has discovered. See :func:`adopt_standby`.
+_STANDBY = {}
+
+
+def adopt_standby(placeholder):
+    """
+    Tell :func:`run_node` that it runs in a warm standby (``hubo_bringup.standby``).
+
+    ``placeholder`` is the hidden node that created this process's DDS participant (one per
+    rclpy context). :func:`run_node` then skips ``rclpy.init``, gives the node its command-line
+    ROS arguments as ``cli_args`` and destroys the placeholder once the real node exists (the
+    participant lives on with it), so the node's endpoints are matched by the running suite
+    within milliseconds instead of after a new participant's discovery.
+    """
+    _STANDBY['placeholder'] = placeholder
+
+
+def ros_arguments(args):
+    """
+    Return the ``--ros-args ...`` part of a command line (empty when there is none).
+
+    >>> ros_arguments(['prog', 'x', '--ros-args', '-r', '__node:=a'])
+    ['--ros-args', '-r', '__node:=a']
+    """
+    args = list(args)
+    return args[args.index('--ros-args'):] if '--ros-args' in args else []
+
+
 def run_node(node_factory, args=None, executor_factory=None):
-    """Console-script body: init rclpy, build the node, spin until shutdown."""
-    # rclpy's SIGINT handler shuts the context down and then chains to Python's, whose
-    # KeyboardInterrupt would land inside whatever callback runs (logged as FATAL by the
-    # executor). The context shutdown alone ends the spin loop, so Python's part is a no-op.
-    signal.signal(signal.SIGINT, lambda signum, frame: None)
-    rclpy.init(args=args)
+    """
+    Console-script body: init rclpy, build the node, spin until shutdown.
+
+    ``node_factory`` accepts the keyword ``cli_args`` of ``rclpy.node.Node`` (used in a warm
+    standby, see :func:`adopt_standby`; ``args`` None means ``sys.argv`` as for ``rclpy.init``).
+    """
+    placeholder = _STANDBY.pop('placeholder', None)
+    if placeholder is None:
+        # rclpy's SIGINT handler shuts the context down and then chains to Python's, whose
+        # KeyboardInterrupt would land inside whatever callback runs (logged as FATAL by the
+        # executor). The context shutdown alone ends the spin loop, so Python's part is a
+        # no-op. It must be set before rclpy.init (which wraps it): setting it afterwards
+        # replaces rclpy's handler, which is why a warm standby, initialised already, has
+        # done it itself.
+        signal.signal(signal.SIGINT, lambda signum, frame: None)
+        rclpy.init(args=args)
     try:
-        node = node_factory()
+        if placeholder is None:
+            node = node_factory()
+        else:
+            node = node_factory(cli_args=ros_arguments(sys.argv if args is None else args))
+            placeholder.destroy_node()
     except (KeyboardInterrupt, ExternalShutdownException):
         rclpy.try_shutdown()
         return

@@ -98,7 +98,10 @@ def find_child(parent_pid, node_name, timeout=5.0, not_pid=None):
         try:
             for child in psutil.Process(parent_pid).children(recursive=True):
                 try:
-                    if f'__node:={node_name}' in child.cmdline() and child.pid != not_pid:
+                    # Split again: a process title set with setproctitle (a promoted warm
+                    # standby) reads back as one NUL-padded string.
+                    words = ' '.join(child.cmdline()).split()
+                    if f'__node:={node_name}' in words and child.pid != not_pid:
                         return child
                 except psutil.Error:
                     pass

@@ -79,8 +79,8 @@ def plan_message(plan, stamp, sample):
 class TrajectoryNode(Node):
     """Timer-driven /joint_states publisher plus the /hubo/play_motion service."""
 
-    def __init__(self):
-        super().__init__('hubo_trajectory')
+    def __init__(self, **kwargs):
+        super().__init__('hubo_trajectory', **kwargs)
         self.model = load_model()
         defaults = default_settings()
         for spec in SPECS:

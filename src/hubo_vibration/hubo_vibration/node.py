@@ -27,6 +27,8 @@ from .simulation import OMEGA, THETA, VibrationEngine
 
 DOUBLE, BOOL, STRING = ParameterType.PARAMETER_DOUBLE, ParameterType.PARAMETER_BOOL, \
     ParameterType.PARAMETER_STRING
+# Imported lazily by the core (0.5 s of a cold start); a warm standby imports it beforehand.
+WARM_IMPORTS = ('scipy.signal',)
 STATS_LEN = 100_000                 # ticks kept for the loop statistics
 DESIGN_KEYS = tuple(DEFAULTS) + ('roll_num', 'roll_den', 'pitch_num', 'pitch_den')
 
@@ -40,9 +42,9 @@ def _descriptor(kind, text, lo=None, hi=None, read_only=False):
 class VibrationNode(Node):
     """Thin shell around :class:`~hubo_vibration.simulation.VibrationEngine`."""
 
-    def __init__(self):
+    def __init__(self, **kwargs):
         """Declare parameters, build the engine, create the topics, service and timer."""
-        super().__init__('hubo_vibration')
+        super().__init__('hubo_vibration', **kwargs)
         self.hip_names = hip_joint_names(load_model())
         plant = plant_defaults(load_model())
         specs = {
