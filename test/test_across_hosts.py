@@ -145,7 +145,8 @@ class Process:
             cmd = ['ip', 'netns', 'exec', ns, sys.executable, *args]
         elif host is None:
             cmd = ['ip', 'netns', 'exec', ns, 'unshare', '--mount', '--uts', '--propagation',
-                   'private', 'sh', '-c', f'hostname {ns.replace("_", "-")} && mount -t tmpfs -o size=256m '
+                   'private', 'sh', '-c',
+                   f'hostname {ns.replace("_", "-")} && mount -t tmpfs -o size=256m '
                    'hubo_shm /dev/shm && exec "$0" "$@"', sys.executable, *args]
         else:
             host.wait_exec()                 # nsenter needs the host's namespaces in place
@@ -213,20 +214,12 @@ class Process:
 @pytest.fixture(scope='module')
 def domain():
     """Domain 28 for the processes in the namespaces; the environment is restored after."""
-    from hubo_kinematics.testing import isolate_ros_domain
-    saved = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE',
-                                            'ROS_STATIC_PEERS')}
+    from hubo_kinematics.testing import private_ros_domain
     reason = _skip_reason()
     if reason:
         pytest.skip(reason)
-    try:
-        yield isolate_ros_domain(DOMAIN)
-    finally:
-        for key, value in saved.items():
-            if value is None:
-                os.environ.pop(key, None)
-            else:
-                os.environ[key] = value
+    with private_ros_domain(DOMAIN) as domain_id:
+        yield domain_id
 
 
 def _client(ns, env, host=None, listen=LISTEN_S, timeout=30.0):
@@ -289,7 +282,8 @@ def test_services_and_torques_cross_the_link(domain, discovery_range, capsys):
                   f'{result["fk_distance"]:.1e} m, {result["torques"]} torque messages in '
                   f'{LISTEN_S:g} s ({result["torques_matched"]} matched to B\'s '
                   f'{result["joint_states"]} samples; torques span '
-                  f'{result.get("torque_span_s", 0):.2f} s of {result.get("state_span_s", 0):.2f} s,'
+                  f'{result.get("torque_span_s", 0):.2f} s of '
+                  f'{result.get("state_span_s", 0):.2f} s,'
                   f' largest gap {result.get("torque_max_gap_s", 0) * 1e3:.1f} ms), '
                   f'veth A: {tx} B sent, {rx} B received')
     finally:

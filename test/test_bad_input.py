@@ -204,13 +204,11 @@ def suite():
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from hubo_interfaces.srv import ComputeFK, InjectDisturbance, PlayMotion, SolveIK
-    from hubo_kinematics.testing import isolate_ros_domain
+    from hubo_kinematics.testing import private_ros_domain
 
-    saved = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE',
-                                            'ROS_STATIC_PEERS')}
-    domain_id = isolate_ros_domain(DOMAIN)
     context = rclpy.Context()
     with contextlib.ExitStack() as stack:
+        domain_id = stack.enter_context(private_ros_domain(DOMAIN))
         procs = {m: start(stack, m)
                  for m in NODES}
         rclpy.init(context=context, domain_id=domain_id)
@@ -229,11 +227,6 @@ def suite():
             yield Suite(procs, context, node, executor, clients)
         finally:
             rclpy.try_shutdown(context=context)
-            for key, value in saved.items():
-                if value is None:
-                    os.environ.pop(key, None)
-                else:
-                    os.environ[key] = value
 
 
 # ---------------------------------------------------------------------------- valid requests

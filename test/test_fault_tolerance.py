@@ -7,10 +7,11 @@ recorder-kill run), set at fixture time.
 1. ``hubo-bringup --motion walk --record BAG``; a separate subscriber (own rclpy Context in this
    process, same QoS as the recorder) keeps every stream message and probes /hubo/compute_fk.
    SIGKILL kinematics, trajectory, dynamics, vibration a few seconds apart: the supervisor
-   reports each death, starts the node again in its warm standby process, its output resumes (FK answers, /joint_states,
-   /hubo/joint_torques, /hubo/vibration/state); the bag's gaps longer than a stall lie at the
-   kills only and last no longer than that node's restart. Then SIGINT: exit 0, metadata.yaml
-   written, every message the separate subscriber got is in the bag (matched by header stamp).
+   reports each death, starts the node again in its warm standby process, its output resumes (FK
+   answers, /joint_states, /hubo/joint_torques, /hubo/vibration/state); the bag's gaps longer
+   than a stall lie at the kills only and last no longer than that node's restart. Then SIGINT:
+   exit 0, metadata.yaml written, every message the separate subscriber got is in the bag
+   (matched by header stamp).
 2. The same walk, SIGKILL of the recorder: the unclosed bag reads back with
    ``hubo_bringup.bag.recover_bag``; only what the recorder received after its last flush is
    missing from it.
@@ -19,7 +20,6 @@ the bounds below only say "restarted", "resumed" and "lost no more than the last
 The run code is shared with that script (``bench/_faults.py``).
 """
 
-import os
 from pathlib import Path
 import re
 import sys
@@ -45,18 +45,10 @@ FLUSH_SLACK_S = 0.25       # receive-time difference recorder / separate subscri
 
 @pytest.fixture(scope='module')
 def private_domain():
-    """Give this module its own domain (31) for the test process and its children; restored after."""
-    from hubo_kinematics.testing import isolate_ros_domain
-    saved = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE',
-                                            'ROS_STATIC_PEERS')}
-    try:
-        yield isolate_ros_domain(DOMAIN_MODULE)
-    finally:
-        for key, value in saved.items():
-            if value is None:
-                os.environ.pop(key, None)
-            else:
-                os.environ[key] = value
+    """Give this module its own domain (31) for the test process and its children."""
+    from hubo_kinematics.testing import private_ros_domain
+    with private_ros_domain(DOMAIN_MODULE) as domain_id:
+        yield domain_id
 
 
 @pytest.fixture(scope='module')

@@ -10,7 +10,6 @@ tolerance of its target. Latency p50/p99 are printed (``-s``), not asserted: tim
 ``bench/load_services``. The load code is shared with that script (``bench/_service_load.py``).
 """
 
-import os
 from pathlib import Path
 import sys
 
@@ -30,19 +29,10 @@ CALL_TIMEOUT = 30.0   # [s] per call; an unanswered call counts as lost
 @pytest.fixture(scope='module')
 def kinematics_node():
     """Run the kinematics node as a process on domain 21 (the environment restored after)."""
-    from hubo_kinematics.testing import isolate_ros_domain, node_process
-    saved = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE',
-                                            'ROS_STATIC_PEERS')}
-    domain = isolate_ros_domain(DOMAIN_ID)
-    try:
+    from hubo_kinematics.testing import node_process, private_ros_domain
+    with private_ros_domain(DOMAIN_ID) as domain:
         with node_process('hubo_kinematics.node') as proc:
             yield proc, domain
-    finally:
-        for key, value in saved.items():
-            if value is None:
-                os.environ.pop(key, None)
-            else:
-                os.environ[key] = value
 
 
 @pytest.fixture(scope='module')

@@ -13,7 +13,6 @@ original value is restored; an atomic update mixing a valid and a bad value chan
 
 import contextlib
 import math
-import os
 import signal
 import subprocess
 import threading
@@ -218,15 +217,13 @@ def nodes():
     """Start the four nodes on domain 27 (trajectory idle), with parameter clients ready."""
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from hubo_kinematics.testing import isolate_ros_domain, node_process
+    from hubo_kinematics.testing import node_process, private_ros_domain
 
-    saved = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE',
-                                            'ROS_STATIC_PEERS')}
-    domain_id = isolate_ros_domain(DOMAIN)
     context = rclpy.Context()
     modules = {'hubo_kinematics': [], 'hubo_trajectory': ['-p', 'initial_motion:=""'],
                'hubo_dynamics': [], 'hubo_vibration': []}
     with contextlib.ExitStack() as stack:
+        domain_id = stack.enter_context(private_ros_domain(DOMAIN))
         procs = {}
         for name, ros_args in modules.items():
             procs[name] = _drain(stack.enter_context(node_process(
@@ -242,11 +239,6 @@ def nodes():
             yield suite
         finally:
             rclpy.try_shutdown(context=context)
-            for key, saved_value in saved.items():
-                if saved_value is None:
-                    os.environ.pop(key, None)
-                else:
-                    os.environ[key] = saved_value
 
 
 def _same(a, b):

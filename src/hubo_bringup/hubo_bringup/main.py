@@ -64,9 +64,11 @@ def build_parser():
                    help='run all nodes in one process on a MultiThreadedExecutor')
     p.add_argument('--max-restarts', type=int, default=5,
                    help='restarts in a row before a node has failed for good')
+    p.add_argument('--standbys', type=int, default=2, metavar='N',
+                   help='warm standby processes kept (default 2): a crashed node restarts in one '
+                        '(imports done, DDS participant discovered already) in about 0.3 s')
     p.add_argument('--no-standby', action='store_true',
-                   help='restart crashed nodes cold (default: in a warm standby process that '
-                        'has imported the nodes and joined DDS discovery already)')
+                   help='restart crashed nodes cold, as new processes (--standbys 0)')
     p.add_argument('--module', action='append', default=[], metavar='NODE=MODULE',
                    help='run MODULE instead of hubo_<pkg>.node for NODE (tests, alternatives)')
     p.add_argument('--static-peers', default='', metavar='ADDR[,ADDR]',
@@ -283,12 +285,12 @@ def run(args):
     restarted = []
     specs = build_specs(keys, params_file, args.single_process, bag, modules)
     # Preloading imports a module, i.e. runs its top level: only the suite's own node modules.
-    standby = None if args.no_standby else standby_spec(
+    standby = None if args.no_standby or args.standbys <= 0 else standby_spec(
         specs, [modules[k] for k in keys if modules[k] == NODES[k].module],
         [s.name for s in specs])
     sup = Supervisor(specs, RestartPolicy(max_restarts=args.max_restarts), base_env=env,
                      on_start=lambda name, n: restarted.append(name) if n > 1 else None,
-                     standby=standby)
+                     standby=standby, standby_count=max(0, args.standbys))
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda s, f: sup.request_stop(s))
 

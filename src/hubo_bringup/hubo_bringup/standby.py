@@ -1,20 +1,21 @@
 """
 Warm standby: a process that has paid for a node's start-up except becoming the node.
 
-Why: a node restarted cold is back only after Python has imported numpy, scipy and rclpy
-(0.3-0.7 s here) and, mostly, after DDS has discovered the new participant and matched its
-endpoints with every running participant: 1-5 s on this 2-core machine during a 1 kHz walk
-(``bench/faults``, its cold reference). A participant that already exists and is known to the
-suite gets a new node's publishers and subscriptions matched within about 10 ms.
+Why: a node restarted cold is back only after Python has imported numpy, scipy and rclpy (0.3-0.7 s
+here) and, mostly, after DDS has discovered the new participant and matched its endpoints with
+every running participant: 1-5 s on this 2-core machine during a 1 kHz walk (``bench/faults``, its
+cold reference), 0.3-2.5 s for a bare subscriber even with the suite idle (Fast DDS simple
+discovery with 7-9 participants). A participant that already exists and is known to the suite gets
+a new node's publishers and subscriptions matched within about 10 ms.
 
-So ``hubo-bringup`` keeps one standby process (``python -m hubo_bringup.standby``): it imports the
-node modules of the suite, initialises rclpy and creates a hidden placeholder node (which creates
-the process's DDS participant; rosout and parameter services off), reports ``standby waiting`` once
-it sees the suite's nodes, and waits. When a node dies, the supervisor writes the node's command
-line as one JSON line to the standby's stdin; the standby takes that command line as its process
-title (``setproctitle``, so ``ps`` and the tests see the node), sets ``sys.argv`` to it and calls
-the preloaded module's ``main()`` (any other module runs as ``python -m`` runs it). The module's
-``run_node`` builds the node on the existing context
+So ``hubo-bringup`` keeps standby processes (``python -m hubo_bringup.standby``, two by default):
+each imports the node modules of the suite, initialises rclpy and creates a hidden placeholder node
+(which creates the process's DDS participant; rosout and parameter services off), reports ``standby
+waiting`` once it sees the suite's nodes, and waits. When a node dies, the supervisor writes the
+node's command line as one JSON line to the standby's stdin; the standby takes that command line as
+its process title (``setproctitle``, so ``ps`` and the tests see the node), sets ``sys.argv`` to it
+and calls the preloaded module's ``main()`` (any other module runs as ``python -m`` runs it). The
+module's ``run_node`` builds the node on the existing context
 (:func:`hubo_kinematics.ros_common.adopt_standby`). The supervisor starts a fresh standby right
 after. A module run so must start its node with ``run_node`` (every node of the suite does).
 
@@ -32,6 +33,8 @@ import select
 import signal
 import sys
 import time
+
+from .supervisor import STANDBY_READY
 
 POLL_S = 0.1
 READY_TIMEOUT_S = 15.0
@@ -117,7 +120,8 @@ def main(argv=None):
             extra = f'; could not preload {", ".join(failed)}' if failed else ''
             missing = sorted(expected - seen)
             extra += f'; not seen: {", ".join(missing)}' if missing else ''
-            print(f'standby waiting (up in {waited:.2f} s, pid {os.getpid()}){extra}', flush=True)
+            print(f'{STANDBY_READY} (up in {waited:.2f} s, pid {os.getpid()}){extra}',
+                  flush=True)
 
     line = wait_for_line(sys.stdin, rclpy, announce_when_ready)
     if line is None:

@@ -16,12 +16,15 @@ consecutive failure (``backoff_initial`` .. ``backoff_max`` [s]); a child that r
 suite and :meth:`Supervisor.exit_code` is 1. On Linux every child gets SIGTERM should the
 supervisor itself die (``prctl(PR_SET_PDEATHSIG)``), so no node outlives it.
 
-With a ``standby`` spec the supervisor also keeps one warm standby process
+With a ``standby`` spec the supervisor also keeps ``standby_count`` warm standby processes
 (:mod:`hubo_bringup.standby`): a child whose spec is ``warm`` is restarted by handing its command
-line to the standby (one JSON line on its stdin) instead of spawning it cold, which saves the
-imports and, above all, the DDS discovery of a new participant. A fresh standby is spawned
-``standby_respawn`` [s] later. Without a live standby the restart is cold, as before; a standby
-that keeps failing only turns warm restarts off (it is not ``essential``).
+line to a standby (one JSON line on its stdin) instead of spawning it cold, which saves the
+imports and, above all, the DDS discovery of a new participant (0.3-2.5 s here even on an idle
+machine). The standby used is one that has reported ready (:data:`STANDBY_READY`: it sees the
+suite), the oldest first; a fresh one is spawned ``standby_respawn`` [s] later. Two standbys cover
+two nodes dying within the seconds a fresh standby needs to be discovered. Without a live
+standby the restart is cold, as before; a standby that keeps failing only turns warm restarts
+off (it is not ``essential``).
 
 Example (a child that exits at once is restarted twice, then given up)::
 
@@ -45,6 +48,8 @@ import threading
 import time
 
 BRINGUP_NAME = 'bringup'
+# First words of the line a warm standby prints once it has joined the suite's DDS graph.
+STANDBY_READY = 'standby waiting'
 PR_SET_PDEATHSIG = 1    # linux/prctl.h
 
 
@@ -154,13 +159,14 @@ class Supervisor:
 
     def __init__(self, specs, policy=None, out=None, base_env=None, stop_timeout=4.0,
                  kill_timeout=2.0, on_start=None, clock=time.monotonic, standby=None,
-                 standby_respawn=0.2):
+                 standby_count=2, standby_respawn=0.2):
         names = [s.name for s in specs] + ([standby.name] if standby is not None else [])
         if len(set(names)) != len(names):
             raise ValueError(f'process names must be unique: {names}')
         self.children = {s.name: ChildState(s) for s in specs}
-        self.standby = ChildState(standby) if standby is not None else None
+        self.standbys = [ChildState(standby) for _ in range(standby_count if standby else 0)]
         self.standby_respawn = float(standby_respawn)
+        self._ready_pids = set()   # standbys that printed STANDBY_READY
         self.warm_restarts = 0
         self._labels = {}     # pid: output prefix (a promoted standby speaks as its node)
         self.policy = policy or RestartPolicy()
@@ -187,6 +193,8 @@ class Supervisor:
 
     def _pump(self, pid, stream):
         for line in iter(stream.readline, ''):
+            if line.startswith(STANDBY_READY):
+                self._ready_pids.add(pid)
             self.say(line.rstrip('\n'), self._labels.get(pid, '?'))
         stream.close()
 
@@ -199,7 +207,7 @@ class Supervisor:
         child.proc = subprocess.Popen(
             spec.cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
             bufsize=1, start_new_session=True, errors='replace',
-            stdin=subprocess.PIPE if child is self.standby else None,
+            stdin=subprocess.PIPE if child in self.standbys else None,
             preexec_fn=_die_with_parent if sys.platform.startswith('linux') else None)
         self._labels[child.proc.pid] = spec.name
         child.started_at = self.clock()
@@ -209,14 +217,16 @@ class Supervisor:
                                         args=(child.proc.pid, child.proc.stdout),
                                         daemon=True, name=f'out-{spec.name}')
         child.reader.start()
-        if self.on_start is not None and child is not self.standby:
+        if self.on_start is not None and child not in self.standbys:
             self.on_start(spec.name, child.starts)
 
     def _promote(self, child):
-        """Restart ``child`` in the warm standby; False when there is none to use."""
-        standby = self.standby
-        if standby is None or not child.spec.warm or child.spec.env or not standby.running:
+        """Restart ``child`` in a warm standby; False when there is none to use."""
+        waiting = [s for s in self.standbys if s.running and s.restart_at is None]
+        if not waiting or not child.spec.warm or child.spec.env:
             return False
+        # Ready ones first (they see the suite, so the suite sees them), the oldest first.
+        standby = min(waiting, key=lambda s: (s.pid not in self._ready_pids, s.started_at))
         try:
             standby.proc.stdin.write(json.dumps({'cmd': child.spec.cmd}) + '\n')
             standby.proc.stdin.flush()
@@ -238,25 +248,26 @@ class Supervisor:
             self.on_start(child.spec.name, child.starts)
         return True
 
-    def _tend_standby(self, now):
-        """Reap a standby that died while waiting; spawn a new one when due."""
-        standby = self.standby
-        if standby is None or standby.failed:
-            return
-        if standby.proc is not None and standby.restart_at is None:
-            code = standby.proc.poll()
-            if code is None:
-                return
-            self._on_exit(standby, code, now)
-        if standby.restart_at is not None and now >= standby.restart_at and not standby.failed:
-            self._spawn(standby)
+    def _tend_standbys(self, now):
+        """Reap standbys that died while waiting; spawn new ones when due."""
+        for standby in self.standbys:
+            if standby.failed:
+                continue
+            if standby.proc is not None and standby.restart_at is None:
+                code = standby.proc.poll()
+                if code is None:
+                    continue
+                self._on_exit(standby, code, now)
+            if standby.restart_at is not None and now >= standby.restart_at and \
+                    not standby.failed:
+                self._spawn(standby)
 
     def start(self):
-        """Start every child (in the order given), then the standby (if any)."""
+        """Start every child (in the order given), then the standbys (if any)."""
         for child in self.children.values():
             self._spawn(child)
-        if self.standby is not None:
-            self._spawn(self.standby)
+        for standby in self.standbys:
+            self._spawn(standby)
 
     def request_stop(self, signum=signal.SIGINT):
         """Ask for a shutdown; the signal is forwarded to the children. Signal-handler safe."""
@@ -286,7 +297,7 @@ class Supervisor:
                 if not self._promote(child):
                     self.say(f'restarting {child.spec.name} (restart {child.restarts})')
                     self._spawn(child)
-        self._tend_standby(now)
+        self._tend_standbys(now)
         return not self.stop_requested
 
     def _on_exit(self, child, code, now):
@@ -323,7 +334,7 @@ class Supervisor:
         self._stopped = True
         t0 = self.clock()
         signum = self._stop_signal or signal.SIGINT
-        everyone = list(self.children.values()) + ([self.standby] if self.standby else [])
+        everyone = list(self.children.values()) + self.standbys
         for stage in sorted({c.spec.stage for c in everyone}):
             group = [c for c in everyone if c.spec.stage == stage and c.running]
             self._stop_group(group, signum)
@@ -383,8 +394,9 @@ class Supervisor:
                 'failed' if child.failed else 'stopped')
             extra = f', {child.restarts} restarts' if child.restarts else ''
             parts.append(f'{name} ({state}{extra})')
-        if self.standby is not None and self.standby.running:
-            parts.append(f'standby (pid {self.standby.pid})')
+        standbys = [str(s.pid) for s in self.standbys if s.running]
+        if standbys:
+            parts.append(f'standby (pid {", ".join(standbys)})')
         return ', '.join(parts)
 
 

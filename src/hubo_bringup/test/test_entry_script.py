@@ -136,6 +136,10 @@ def test_no_standby_restarts_cold():
         new = find_child(run.proc.pid, 'hubo_dynamics', 10.0, not_pid=victim.pid)
         assert new is not None and new.cmdline()[1:3] == ['-m', 'standin_node']
         assert 'warm standby' not in run.text
+        deadline = time.monotonic() + 20.0     # the new process up before the SIGINT
+        while time.monotonic() < deadline and run.text.count('standin dynamics up') < 2:
+            time.sleep(0.05)
+        assert run.text.count('standin dynamics up') == 2, run.text
         run.proc.send_signal(signal.SIGINT)
         assert run.stop(timeout=20.0) == 0, run.text
     finally:

@@ -205,15 +205,20 @@ def test_children_die_with_a_killed_supervisor(tmp_path):
             proc.kill()
 
 
-# A fake warm standby: announces itself, takes one JSON command line from stdin and "becomes"
-# it (prints its last argument), then runs like TRAP; exits 0 at end of input or on a signal.
+# A fake warm standby: reports ready (unless told not to by an existing HOLD file), takes one
+# JSON command line from stdin and "becomes" it (prints its last argument), then runs like TRAP;
+# exits 0 at end of input or on a signal.
 FAKE_STANDBY = textwrap.dedent("""
-    import json, signal, sys, time
+    import json, os, signal, sys, time
     def bye(signum, frame):
         sys.exit(0)
     signal.signal(signal.SIGINT, bye)
     signal.signal(signal.SIGTERM, bye)
-    print('standby waiting', flush=True)
+    hold = sys.argv[1] if len(sys.argv) > 1 else ''
+    if hold and not os.path.exists(hold):
+        open(hold, 'w').close()          # the first one started stays unready
+    else:
+        print('standby waiting', os.getpid(), flush=True)
     line = sys.stdin.readline()
     if not line:
         sys.exit(0)
@@ -223,8 +228,8 @@ FAKE_STANDBY = textwrap.dedent("""
 """)
 
 
-def standby_spec(code=FAKE_STANDBY):
-    return ProcessSpec('standby', [PY, '-c', code], essential=False)
+def standby_spec(code=FAKE_STANDBY, *args):
+    return ProcessSpec('standby', [PY, '-c', code, *args], essential=False)
 
 
 def poll_until(sup, condition, timeout=10.0):
@@ -239,11 +244,12 @@ def test_warm_restart_hands_the_command_line_to_the_standby_and_spawns_a_new_one
     out = io.StringIO()
     spec = ProcessSpec('victim', [PY, '-c', TRAP, 'as-victim'], warm=True)
     sup = Supervisor([spec], RestartPolicy(backoff_initial=0.05), out=out,
-                     standby=standby_spec(), standby_respawn=0.05)
+                     standby=standby_spec(), standby_count=1, standby_respawn=0.05)
     sup.start()
     try:
         assert wait_output(out, '[victim] ready') and wait_output(out, '[standby] standby waiting')
-        victim, standby_pid = sup.children['victim'].pid, sup.standby.pid
+        (slot,) = sup.standbys
+        victim, standby_pid = sup.children['victim'].pid, slot.pid
         sup.children['victim'].proc.send_signal(signal.SIGKILL)
         assert poll_until(sup, lambda: sup.children['victim'].starts == 2)
         # The standby process is the node now; its output carries the node's name.
@@ -253,18 +259,65 @@ def test_warm_restart_hands_the_command_line_to_the_standby_and_spawns_a_new_one
                 in out.getvalue())
         assert sup.warm_restarts == 1
         # A fresh standby replaces the one used.
-        assert poll_until(sup, lambda: sup.standby.running and sup.standby.pid != standby_pid)
-        assert sup.standby.starts == 2 and sup.standby.restarts == 0
-        assert 'standby (pid' in sup.status()
+        assert poll_until(sup, lambda: slot.running and slot.pid != standby_pid)
+        assert slot.starts == 2 and slot.restarts == 0
+        assert f'standby (pid {slot.pid})' in sup.status()
         # The restarted node is supervised like any child: killed again, it goes warm again.
-        second = sup.standby.pid
+        second = slot.pid
         sup.children['victim'].proc.send_signal(signal.SIGKILL)
         assert poll_until(sup, lambda: sup.children['victim'].starts == 3)
         assert sup.children['victim'].pid == second and sup.warm_restarts == 2
     finally:
         took = sup.shutdown()
     assert sup.exit_code() == 0 and took < 5.0
-    assert not sup.standby.running and not sup.children['victim'].running
+    assert not slot.running and not sup.children['victim'].running
+
+
+def test_a_ready_standby_is_used_before_an_older_unready_one(tmp_path):
+    out = io.StringIO()
+    specs = [ProcessSpec(name, [PY, '-c', TRAP], warm=True) for name in ('a', 'b')]
+    sup = Supervisor(specs, RestartPolicy(backoff_initial=0.02), out=out,
+                     standby=standby_spec(FAKE_STANDBY, str(tmp_path / 'hold')),
+                     standby_count=2, standby_respawn=0.02)
+    sup.start()
+    try:
+        assert wait_output(out, '[a] ready') and wait_output(out, '[b] ready')
+        older, younger = sup.standbys            # spawned in this order: older stays unready
+        unready, ready = older.pid, younger.pid
+        assert wait_output(out, f'standby waiting {ready}')
+        sup.children['a'].proc.send_signal(signal.SIGKILL)
+        assert poll_until(sup, lambda: sup.children['a'].starts == 2)
+        assert sup.children['a'].pid == ready and older.pid == unready
+        # The replacement reports ready too: it is preferred to the older, unready one again.
+        assert poll_until(sup, lambda: younger.running and younger.pid != ready)
+        assert wait_output(out, f'standby waiting {younger.pid}')
+        replacement = younger.pid
+        sup.children['b'].proc.send_signal(signal.SIGKILL)
+        assert poll_until(sup, lambda: sup.children['b'].starts == 2)
+        assert sup.children['b'].pid == replacement and older.pid == unready
+        assert sup.warm_restarts == 2
+    finally:
+        sup.shutdown()
+    assert sup.exit_code() == 0
+
+
+def test_an_unready_standby_is_still_used_rather_than_a_cold_start(tmp_path):
+    out = io.StringIO()
+    hold = tmp_path / 'hold'
+    sup = Supervisor([ProcessSpec('a', [PY, '-c', TRAP], warm=True)],
+                     RestartPolicy(backoff_initial=0.02), out=out,
+                     standby=standby_spec(FAKE_STANDBY, str(hold)), standby_count=1)
+    sup.start()
+    try:
+        assert wait_output(out, '[a] ready')
+        assert poll_until(sup, hold.exists)      # the standby runs, and never reports ready
+        unready = sup.standbys[0].pid
+        sup.children['a'].proc.send_signal(signal.SIGKILL)
+        assert poll_until(sup, lambda: sup.children['a'].starts == 2)
+        assert sup.children['a'].pid == unready and sup.warm_restarts == 1
+        assert 'standby waiting' not in out.getvalue()
+    finally:
+        sup.shutdown()
 
 
 def test_restart_is_cold_without_a_live_standby_or_for_a_cold_spec():
@@ -273,10 +326,10 @@ def test_restart_is_cold_without_a_live_standby_or_for_a_cold_spec():
              ProcessSpec('cold', [PY, '-c', TRAP])]
     # A standby that dies at once, every time: warm restarts are off after max_restarts.
     sup = Supervisor(specs, RestartPolicy(backoff_initial=0.02, max_restarts=2), out=out,
-                     standby=standby_spec('raise SystemExit(5)'))
+                     standby=standby_spec('raise SystemExit(5)'), standby_count=1)
     sup.start()
     try:
-        assert poll_until(sup, lambda: sup.standby.failed)
+        assert poll_until(sup, lambda: sup.standbys[0].failed)
         assert 'standby exit code 5: failed for good; going on without it' in out.getvalue()
         assert not sup.stop_requested and sup.exit_code() == 0    # not essential
         assert wait_output(out, '[warm] ready') and wait_output(out, '[cold] ready')
@@ -294,13 +347,13 @@ def test_restart_is_cold_without_a_live_standby_or_for_a_cold_spec():
 def test_cold_spec_does_not_use_the_standby():
     out = io.StringIO()
     sup = Supervisor([ProcessSpec('cold', [PY, '-c', TRAP])], RestartPolicy(backoff_initial=0.02),
-                     out=out, standby=standby_spec())
+                     out=out, standby=standby_spec(), standby_count=1)
     sup.start()
     try:
         assert wait_output(out, '[cold] ready') and wait_output(out, '[standby] standby waiting')
-        standby_pid = sup.standby.pid
+        standby_pid = sup.standbys[0].pid
         sup.children['cold'].proc.send_signal(signal.SIGKILL)
         assert poll_until(sup, lambda: sup.children['cold'].starts == 2)
-        assert sup.children['cold'].pid != standby_pid and sup.standby.pid == standby_pid
+        assert sup.children['cold'].pid != standby_pid and sup.standbys[0].pid == standby_pid
     finally:
         sup.shutdown()

@@ -29,6 +29,28 @@ def isolate_ros_domain(domain_id):
     return int(os.environ['ROS_DOMAIN_ID'])
 
 
+DDS_ENVIRONMENT = ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_STATIC_PEERS')
+
+
+@contextlib.contextmanager
+def private_ros_domain(domain_id):
+    """
+    Run the ``with`` block on :func:`isolate_ros_domain` ``(domain_id)``; yield the id in use.
+
+    The DDS variables of the environment (:data:`DDS_ENVIRONMENT`) are restored afterwards, so
+    a test module with its own domain leaves the next module the domain it had.
+    """
+    saved = {key: os.environ.get(key) for key in DDS_ENVIRONMENT}
+    try:
+        yield isolate_ros_domain(domain_id)
+    finally:
+        for key, value in saved.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
 def child_env(module, extra_env=None):
     """
     Environment for a subprocess running ``module``: the same code as the test imports.

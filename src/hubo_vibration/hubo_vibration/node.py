@@ -16,6 +16,7 @@ from hubo_kinematics.ros_common import run_node, SERVICE_QOS, STREAM_QOS
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor, ParameterType,
                                 SetParametersResult)
+import rclpy.logging
 from rclpy.node import Node
 from rclpy.time import Time
 from sensor_msgs.msg import JointState
@@ -181,7 +182,11 @@ class VibrationNode(Node):
 
     def destroy_node(self):
         """Log the loop statistics, then destroy."""
-        self.get_logger().info(self.loop_stats())
+        # After a SIGINT the context is shut down already and the node's logger would also try
+        # /rosout ("Failed to publish log message to rosout"); a logger of no node only prints.
+        logger = self.get_logger() if self.context.ok() else \
+            rclpy.logging.get_logger(f'{self.get_name()}.shutdown')
+        logger.info(self.loop_stats())
         return super().destroy_node()
 
 
