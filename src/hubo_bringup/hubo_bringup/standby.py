@@ -56,13 +56,11 @@ def parse_command(line):
 
 
 def preload(modules):
-    """Import ``modules`` and what each lists in its ``WARM_IMPORTS``; the names that failed."""
+    """Import ``modules``; return the names that failed."""
     failed = []
     for name in modules:
         try:
-            module = importlib.import_module(name)
-            for extra in getattr(module, 'WARM_IMPORTS', ()):
-                importlib.import_module(extra)
+            importlib.import_module(name)
         except (Exception, SystemExit):  # noqa: B902 - it fails again, visibly, as the node
             failed.append(name)
     return failed

@@ -28,8 +28,6 @@ from .simulation import OMEGA, THETA, VibrationEngine
 
 DOUBLE, BOOL, STRING = ParameterType.PARAMETER_DOUBLE, ParameterType.PARAMETER_BOOL, \
     ParameterType.PARAMETER_STRING
-# Imported lazily by the core (0.5 s of a cold start); a warm standby imports it beforehand.
-WARM_IMPORTS = ('scipy.signal',)
 STATS_LEN = 100_000                 # ticks kept for the loop statistics
 DESIGN_KEYS = tuple(DEFAULTS) + ('roll_num', 'roll_den', 'pitch_num', 'pitch_den')
 

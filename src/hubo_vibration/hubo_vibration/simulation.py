@@ -32,6 +32,7 @@ import math
 
 import numpy as np
 import scipy.linalg
+import scipy.signal
 
 from .controller import OPEN_LOOP
 from .plant import AXES
@@ -136,7 +137,6 @@ def simulate(loop, xi0, r):
     states = powers @ np.asarray(xi0, dtype=float)
     if n and np.any(r):
         h = powers[:n] @ loop.gamma                                      # (N, 3)
-        import scipy.signal  # here, not at the top: it costs the node 0.5 s of start-up
         forced = scipy.signal.fftconvolve(h, r[:, None], axes=0)[:n]    # sum_j h_{k-j} r_j
         states[1:] += forced
     return states
