@@ -303,6 +303,9 @@ class KillNodesResult:
     missing_in_bag: dict = field(default_factory=dict)
     lost_at_rediscovery: dict = field(default_factory=dict)
     windows: dict = field(default_factory=dict)       # topic: [(kill, first message again)]
+    # topic: per kill of a node feeding it, (kill [s], the bag's gap around the kill [s], first
+    # message after the kill in the bag [s from the kill], the same in the separate subscriber)
+    restart_gaps: dict = field(default_factory=dict)
     t_back: float = None            # 0.5 s after the last restart window closed [s]
     tail_counts: dict = field(default_factory=dict)  # topic: (bag, watcher) stamped after t_back
     missing_in_watcher: dict = field(default_factory=dict)
@@ -404,6 +407,14 @@ def _compare(res, bag, watcher):
         windows = [(t, max(first_after(times, t + 0.05) or float('inf'),
                            first_after(w_times, t + 0.05) or float('inf'))) for t in kills]
         res.windows[topic] = windows
+        res.restart_gaps[topic] = []
+        for t in kills:
+            before = max((x for x in times if x <= t), default=None)
+            bag_after, w_after = first_after(times, t + 0.05), first_after(w_times, t + 0.05)
+            res.restart_gaps[topic].append((
+                t, None if before is None or bag_after is None else bag_after - before,
+                None if bag_after is None else bag_after - t,
+                None if w_after is None else w_after - t))
         t_back = max([t_back] + [end for _, end in windows])
         bag_stamps = {s for _, s in in_bag}
         w_stamps = {s for _, s in got}

@@ -41,6 +41,7 @@ DOMAIN_MODULE, DOMAIN_KILL_NODES, DOMAIN_KILL_RECORDER = 31, 32, 33
 RESTART_BOUND_S = 10.0     # "restarted at all" (the 2 s goal is measured by bench/faults)
 STALL_BOUND_S = 1.5        # a gap away from the kills: a stall (VM scheduler, DDS) at most
 FLUSH_SLACK_S = 0.25       # receive-time difference recorder / separate subscriber
+MATCH_SLACK_S = 0.1        # the recorder back later than the separate subscriber, at most
 
 
 @pytest.fixture(scope='module')
@@ -96,13 +97,19 @@ def test_the_streams_run_on_after_the_last_restart(kill_run):
 def test_the_bag_has_gaps_only_at_the_restarts(kill_run):
     res, _ = kill_run
     for topic in faults.STREAMS:
+        # Away from the kills: stalls only (the VM, DDS; 0.34 s is common, docs/benchmarks.md).
         elsewhere = res.gaps_elsewhere[topic]
         assert all(g < STALL_BOUND_S for g, _ in elsewhere), (topic, elsewhere)
-        gap, at = res.gaps[topic]
-        windows = res.windows[topic]          # (kill of a feeding node, topic back in the bag)
-        assert windows and all(b < a + RESTART_BOUND_S for a, b in windows), (topic, windows)
-        # The longest gap is no longer than the longest restart window of the topic.
-        assert gap <= max(b - a for a, b in windows) + 0.05, (topic, gap, windows)
+        # At a kill: the bag resumes with the stream, no later than the separate subscriber
+        # sees it again, so the bag's gap there is the outage of the restart and no longer.
+        at_kills = res.restart_gaps[topic]
+        assert at_kills, topic
+        for t_kill, gap, bag_back, subscriber_back in at_kills:
+            assert gap is not None and bag_back is not None and subscriber_back is not None, \
+                (topic, t_kill, res.text[-2000:])
+            assert bag_back < RESTART_BOUND_S, (topic, bag_back)
+            assert bag_back <= subscriber_back + MATCH_SLACK_S, (topic, bag_back, subscriber_back)
+            assert gap <= bag_back + STALL_BOUND_S, (topic, gap, bag_back)   # + the lead-in
 
 
 def test_sigint_leaves_a_complete_bag(kill_run):
