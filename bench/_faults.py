@@ -404,17 +404,16 @@ def _compare(res, bag, watcher):
         # the watcher have its messages again.
         kills = [k.t_kill for k in res.kills if topic in INTERRUPTS[k.node]]
         w_times = sorted(t * 1e-9 for t, _ in got)
-        windows = [(t, max(first_after(times, t + 0.05) or float('inf'),
-                           first_after(w_times, t + 0.05) or float('inf'))) for t in kills]
-        res.windows[topic] = windows
-        res.restart_gaps[topic] = []
+        windows, res.restart_gaps[topic] = [], []
         for t in kills:
-            before = max((x for x in times if x <= t), default=None)
             bag_after, w_after = first_after(times, t + 0.05), first_after(w_times, t + 0.05)
+            windows.append((t, max(bag_after or float('inf'), w_after or float('inf'))))
+            before = max((x for x in times if x <= t), default=None)
             res.restart_gaps[topic].append((
                 t, None if before is None or bag_after is None else bag_after - before,
                 None if bag_after is None else bag_after - t,
                 None if w_after is None else w_after - t))
+        res.windows[topic] = windows
         t_back = max([t_back] + [end for _, end in windows])
         bag_stamps = {s for _, s in in_bag}
         w_stamps = {s for _, s in got}

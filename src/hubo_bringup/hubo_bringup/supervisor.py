@@ -248,19 +248,16 @@ class Supervisor:
             self.on_start(child.spec.name, child.starts)
         return True
 
-    def _tend_standbys(self, now):
-        """Reap standbys that died while waiting; spawn new ones when due."""
-        for standby in self.standbys:
-            if standby.failed:
-                continue
-            if standby.proc is not None and standby.restart_at is None:
-                code = standby.proc.poll()
-                if code is None:
-                    continue
-                self._on_exit(standby, code, now)
-            if standby.restart_at is not None and now >= standby.restart_at and \
-                    not standby.failed:
-                self._spawn(standby)
+    def _start_due(self, child, now):
+        """Reap ``child`` if it has exited; tell whether its (re)start is due at ``now``."""
+        if child.failed:
+            return False
+        if child.proc is not None and child.restart_at is None:
+            code = child.proc.poll()
+            if code is None:
+                return False
+            self._on_exit(child, code, now)
+        return child.restart_at is not None and now >= child.restart_at and not child.failed
 
     def start(self):
         """Start every child (in the order given), then the standbys (if any)."""
@@ -285,19 +282,14 @@ class Supervisor:
             return False
         now = self.clock()
         for child in self.children.values():
-            if child.failed:
-                continue
-            if child.proc is not None and child.restart_at is None:
-                code = child.proc.poll()
-                if code is None:
-                    continue
-                self._on_exit(child, code, now)
-            if child.restart_at is not None and now >= child.restart_at and not child.failed:
+            if self._start_due(child, now):
                 child.restarts += 1
                 if not self._promote(child):
                     self.say(f'restarting {child.spec.name} (restart {child.restarts})')
                     self._spawn(child)
-        self._tend_standbys(now)
+        for standby in self.standbys:     # one died while waiting, or one was used
+            if self._start_due(standby, now):
+                self._spawn(standby)
         return not self.stop_requested
 
     def _on_exit(self, child, code, now):

@@ -8,10 +8,8 @@ import time
 
 from hubo_bringup.bag import read_messages
 from hubo_kinematics.ros_common import PLAN_QOS, STREAM_QOS
-from hubo_kinematics.testing import child_env, wait_for
+from hubo_kinematics.testing import child_env, client_node, wait_for
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -22,16 +20,8 @@ N_MESSAGES = 300
 
 @pytest.fixture
 def ros():
-    rclpy.init()
-    node = rclpy.create_node('recorder_test')
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
+    with client_node('recorder_test') as (node, executor):
         yield node, executor
-    finally:
-        executor.remove_node(node)
-        node.destroy_node()
-        rclpy.try_shutdown()
 
 
 def test_records_every_message_and_closes_on_sigint(ros, tmp_path):

@@ -9,11 +9,9 @@ import time
 from hubo_bringup.standby import parse_command
 from hubo_interfaces.srv import ComputeFK
 from hubo_kinematics.ros_common import SERVICE_QOS
-from hubo_kinematics.testing import child_env, wait_for
+from hubo_kinematics.testing import child_env, client_node, wait_for
 import psutil
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter_client import AsyncParameterClient
 
 NODE_CMD = [sys.executable, '-m', 'hubo_kinematics.node', '--ros-args', '-r',
@@ -22,16 +20,8 @@ NODE_CMD = [sys.executable, '-m', 'hubo_kinematics.node', '--ros-args', '-r',
 
 @pytest.fixture
 def ros():
-    rclpy.init()
-    node = rclpy.create_node('standby_test')
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
+    with client_node('standby_test') as (node, executor):
         yield node, executor
-    finally:
-        executor.remove_node(node)
-        node.destroy_node()
-        rclpy.try_shutdown()
 
 
 def start_standby(expect='standby_test'):

@@ -8,11 +8,9 @@ from hubo_dynamics.node import DynamicsNode
 from hubo_dynamics.rnea import rnea_robot
 from hubo_kinematics.model import load_model
 from hubo_kinematics.ros_common import PLAN_QOS, seconds_to_duration, STREAM_QOS
-from hubo_kinematics.testing import node_process, wait_for
+from hubo_kinematics.testing import client_node, node_process, wait_for
 import numpy as np
 import pytest
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -24,16 +22,8 @@ TORQUE_TOL = 1e-6  # N m: the plan match stops at 1 ns of plan time
 
 @pytest.fixture
 def ros():
-    rclpy.init()
-    node = rclpy.create_node('dynamics_test_client')
-    executor = SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
+    with client_node('dynamics_test_client') as (node, executor):
         yield node, executor
-    finally:
-        executor.remove_node(node)
-        node.destroy_node()
-        rclpy.try_shutdown()
 
 
 def _motion():

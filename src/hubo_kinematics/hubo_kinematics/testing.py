@@ -51,6 +51,28 @@ def private_ros_domain(domain_id):
                 os.environ[key] = value
 
 
+@contextlib.contextmanager
+def client_node(name):
+    """
+    Run the ``with`` block with rclpy initialised and a node ``name`` on its own executor.
+
+    Yields ``(node, executor)`` (a SingleThreadedExecutor on the default context); destroys the
+    node and shuts rclpy down afterwards. Call after :func:`isolate_ros_domain`.
+    """
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    rclpy.init()
+    node = rclpy.create_node(name)
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        yield node, executor
+    finally:
+        executor.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
 def child_env(module, extra_env=None):
     """
     Environment for a subprocess running ``module``: the same code as the test imports.
