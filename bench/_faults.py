@@ -20,15 +20,14 @@ times are on the same clock). Every process started here is stopped in ``finally
 """
 
 from dataclasses import dataclass, field
-import os
 from pathlib import Path
 import re
 import signal
 import struct
-import subprocess
-import sys
 import threading
 import time
+
+from hubo_kinematics.testing import EntryScriptRun
 
 STREAMS = ('/joint_states', '/hubo/joint_torques', '/hubo/vibration/state',
            '/hubo/vibration/open_loop')
@@ -145,71 +144,6 @@ class Watcher:
             self.node.destroy_node()
         finally:
             self.rclpy.try_shutdown(context=self.context)
-
-
-class Bringup:
-    """``python -m hubo_bringup.main ARGS``; every output line kept with its wall time [s]."""
-
-    def __init__(self, *args):
-        env = dict(os.environ, PYTHONUNBUFFERED='1', ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-        self.proc = subprocess.Popen([sys.executable, '-m', 'hubo_bringup.main', *args],
-                                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                     text=True, env=env)
-        self.lines = []
-        self.reader = threading.Thread(target=self._read, daemon=True)
-        self.reader.start()
-
-    def _read(self):
-        for line in self.proc.stdout:
-            self.lines.append((time.time(), line.rstrip('\n')))
-
-    @property
-    def text(self):
-        """Everything printed so far."""
-        return '\n'.join(line for _, line in list(self.lines))
-
-    def find(self, pattern, after=0.0):
-        """Wall time of the first line matching regex ``pattern`` at or after ``after``."""
-        rx = re.compile(pattern)
-        for t, line in list(self.lines):
-            if t >= after and rx.search(line):
-                return t
-        return None
-
-    def wait_for(self, pattern, timeout, after=0.0):
-        """Wait up to ``timeout`` [s] for a line matching ``pattern``; its time or None."""
-        deadline = time.monotonic() + timeout
-        while True:
-            t = self.find(pattern, after)
-            if t is not None or time.monotonic() > deadline:
-                return t
-            if self.proc.poll() is not None:
-                time.sleep(0.2)
-                return self.find(pattern, after)
-            time.sleep(0.02)
-
-    def child(self, node_name, not_pid=None, timeout=5.0):
-        """Find the psutil process of the child started as ``node_name`` (None if none)."""
-        from hubo_kinematics.testing import find_child
-        return find_child(self.proc.pid, node_name, timeout, not_pid)
-
-    def interrupt(self, timeout=30.0):
-        """SIGINT the entry script; return (exit code, seconds it took to exit)."""
-        t0 = time.monotonic()
-        self.proc.send_signal(signal.SIGINT)
-        try:
-            code = self.proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            code = None
-        took = time.monotonic() - t0
-        self.reader.join(timeout=2.0)
-        return code, took
-
-    def stop(self):
-        """Teardown: SIGINT, then SIGKILL of the entry script and of every child, by PID."""
-        from hubo_kinematics.testing import stop_process_tree
-        stop_process_tree(self.proc)
-        self.reader.join(timeout=2.0)
 
 
 def read_bag_streams(bag, topics=STREAMS):
@@ -340,8 +274,8 @@ def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_
     watcher = Watcher(domain_id)
     run = None
     try:
-        run = Bringup('--motion', 'walk', '--record', str(bag), '--domain-id', str(domain_id),
-                      *bringup_args)
+        run = EntryScriptRun('--motion', 'walk', '--record', str(bag), '--domain-id',
+                             str(domain_id), *bringup_args)
         if run.wait_for(r'playing walk:', ready_timeout) is None:
             raise RuntimeError(f'the suite never played the walk:\n{run.text}')
         if _wait_output(watcher, '/hubo/compute_fk', time.time() - 1.0, 10.0) is None:
@@ -470,7 +404,8 @@ def recorder_kill_run(bag, recovered, domain_id, record_s=4.0, after_s=3.0,
     watcher = Watcher(domain_id, fk=False)
     run = None
     try:
-        run = Bringup('--motion', 'walk', '--record', str(bag), '--domain-id', str(domain_id))
+        run = EntryScriptRun('--motion', 'walk', '--record', str(bag), '--domain-id',
+                             str(domain_id))
         if run.wait_for(r'playing walk:', ready_timeout) is None:
             raise RuntimeError(f'the suite never played the walk:\n{run.text}')
         time.sleep(record_s)
@@ -492,7 +427,7 @@ def recorder_kill_run(bag, recovered, domain_id, record_s=4.0, after_s=3.0,
             run.stop()
             res.text = run.text
         watcher.close()
-    res.recorder_restarts = [line for t, line in run.lines
+    res.recorder_restarts = [line for t, line in run.timed_lines()
                              if t > res.t_kill and 'recorder' in line and
                              ('restart' in line or 'exists' in line or 'failed' in line)]
     res.metadata_written = (Path(bag) / 'metadata.yaml').is_file()

@@ -20,12 +20,11 @@ import contextlib
 import math
 import os
 import signal
-import subprocess
-import threading
 import time
 
 from hypothesis import given, HealthCheck, Phase, settings, strategies as st
 import pytest
+from suite_run import drain, stop
 
 DOMAIN = 26
 CALL_TIMEOUT_S = 20.0      # [s] bound on the answer of any one request (IK budget is 0.5 s)
@@ -157,39 +156,12 @@ class Suite:
         return sum(self.counts.values())
 
 
-def drain(proc):
-    """Read the merged output of ``proc`` in a thread (a full pipe would block the node)."""
-    proc.lines = []
-
-    def read():
-        with contextlib.suppress(ValueError, OSError):
-            for line in proc.stdout:
-                proc.lines.append(line[:500])
-    proc.reader = threading.Thread(target=read, daemon=True)
-    proc.reader.start()
-    return proc
-
-
-def stop(proc, timeout=STOP_TIMEOUT_S):
-    """SIGTERM, wait ``timeout`` [s], else SIGKILL; return the exit code (None: had to kill)."""
-    code = proc.poll()
-    if code is None:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            code = proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    proc.reader.join(timeout=5.0)
-    return code
-
-
 def start(stack, module, **kwargs):
     """node_process(module) in ``stack``, its output drained, stopped by :func:`stop` first."""
     from hubo_kinematics.testing import node_process
     proc = drain(stack.enter_context(node_process(module, stop_timeout=STOP_TIMEOUT_S,
                                                   **kwargs)))
-    stack.callback(stop, proc)
+    stack.callback(stop, proc, STOP_TIMEOUT_S)
     return proc
 
 
@@ -396,7 +368,7 @@ def test_nodes_exit_cleanly_on_sigterm(suite):
     suite.assert_alive()
     for proc in suite.procs.values():
         proc.send_signal(signal.SIGTERM)
-    codes = {module: stop(proc) for module, proc in suite.procs.items()}
+    codes = {module: stop(proc, STOP_TIMEOUT_S) for module, proc in suite.procs.items()}
     assert codes == dict.fromkeys(NODES, 0), codes
 
 
@@ -405,7 +377,7 @@ def test_tiny_speed_answered_quickly(suite):
     from hubo_interfaces.srv import PlayMotion
     old = suite.procs.get('hubo_trajectory.node')
     if old is not None and old.poll() is None:            # this test run alone: one server
-        stop(old)
+        stop(old, STOP_TIMEOUT_S)
     with contextlib.ExitStack() as stack:
         proc = start(stack, 'hubo_trajectory.node')
         suite.procs = {'hubo_trajectory.node': proc}

@@ -13,9 +13,10 @@ import re
 import signal
 import time
 
+from hubo_kinematics.testing import EntryScriptRun as Run
 import psutil
 import pytest
-from suite_run import domain, missing_nodes, Run
+from suite_run import domain, missing_nodes
 
 MISSING = missing_nodes()
 pytestmark = pytest.mark.skipif(bool(MISSING), reason=f'node modules missing: {MISSING}')

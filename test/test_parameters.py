@@ -13,12 +13,10 @@ original value is restored; an atomic update mixing a valid and a bad value chan
 
 import contextlib
 import math
-import signal
-import subprocess
-import threading
 import time
 
 import pytest
+from suite_run import drain, stop
 
 DOMAIN = 27
 CALL_TIMEOUT_S = 10.0
@@ -186,32 +184,6 @@ class Nodes:
                 proc.lines[-20:])
 
 
-def _drain(proc):
-    proc.lines = []
-
-    def read():
-        with contextlib.suppress(ValueError, OSError):
-            for line in proc.stdout:
-                proc.lines.append(line[:500])
-    proc.reader = threading.Thread(target=read, daemon=True)
-    proc.reader.start()
-    return proc
-
-
-def _stop(proc):
-    """SIGTERM, wait, else SIGKILL; return the exit code (None when it had to be killed)."""
-    code = proc.poll()
-    if code is None:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            code = proc.wait(timeout=STOP_TIMEOUT_S)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    proc.reader.join(timeout=5.0)
-    return code
-
-
 @pytest.fixture(scope='module')
 def nodes():
     """Start the four nodes on domain 27 (trajectory idle), with parameter clients ready."""
@@ -226,9 +198,9 @@ def nodes():
         domain_id = stack.enter_context(private_ros_domain(DOMAIN))
         procs = {}
         for name, ros_args in modules.items():
-            procs[name] = _drain(stack.enter_context(node_process(
+            procs[name] = drain(stack.enter_context(node_process(
                 f'{name}.node', ros_args=ros_args, stop_timeout=STOP_TIMEOUT_S)))
-            stack.callback(_stop, procs[name])
+            stack.callback(stop, procs[name], STOP_TIMEOUT_S)
         rclpy.init(context=context, domain_id=domain_id)
         try:
             node = rclpy.create_node('parameter_client', context=context)
@@ -307,5 +279,5 @@ def test_nodes_still_work_and_exit_cleanly(nodes, capsys):
     with capsys.disabled():
         print(f'\nparameters: {nodes.calls} parameter service calls, '
               f'{sum(len(b) for c in CASES.values() for b, _ in c.values())} malformed updates')
-    codes = {name: _stop(proc) for name, proc in nodes.procs.items()}
+    codes = {name: stop(proc, STOP_TIMEOUT_S) for name, proc in nodes.procs.items()}
     assert codes == dict.fromkeys(CASES, 0), codes

@@ -11,9 +11,10 @@ plan, matched by ``hubo_dynamics.plan``); the plan torque profiles equal it exac
 import subprocess
 import sys
 
+from hubo_kinematics.testing import EntryScriptRun as Run
 import numpy as np
 import pytest
-from suite_run import domain, missing_nodes, Run
+from suite_run import domain, missing_nodes
 
 MISSING = missing_nodes()
 pytestmark = pytest.mark.skipif(bool(MISSING), reason=f'node modules missing: {MISSING}')

@@ -5,57 +5,22 @@ import re
 import signal
 import subprocess
 import sys
-import threading
 import time
 
 from hubo_bringup.bag import bag_summary, read_messages
 from hubo_bringup.main import bag_path_for, build_parser, build_specs, main, standby_spec
 from hubo_bringup.single_process import node_factory
 from hubo_bringup.suite import NODES
-from hubo_kinematics.testing import find_child, stop_process_tree
+from hubo_kinematics.testing import EntryScriptRun, find_child
 import psutil
 import pytest
 
 STANDINS = [arg for key in NODES for arg in ('--module', f'{key}=standin_node')]
 
 
-class Run:
-    """``python -m hubo_bringup.main ...`` with its output collected by a thread."""
-
-    def __init__(self, *args):
-        self.proc = subprocess.Popen(
-            [sys.executable, '-m', 'hubo_bringup.main', *STANDINS, *args],
-            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=dict(os.environ))
-        self.lines = []
-        self.reader = threading.Thread(target=self._read, daemon=True)
-        self.reader.start()
-
-    def _read(self):
-        for line in self.proc.stdout:
-            self.lines.append(line.rstrip('\n'))
-
-    @property
-    def text(self):
-        return '\n'.join(self.lines)
-
-    def wait_line(self, text, timeout):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if any(text in line for line in self.lines):
-                return True
-            time.sleep(0.05)
-        return False
-
-    def child(self, node_name, timeout=5.0):
-        return find_child(self.proc.pid, node_name, timeout)
-
-    def stop(self, timeout=20.0):
-        """Wait ``timeout`` [s] for the exit; then SIGINT/SIGKILL it and its children."""
-        try:
-            return self.proc.wait(timeout=timeout)
-        finally:
-            stop_process_tree(self.proc)
-            self.reader.join(timeout=2.0)
+def Run(*args):  # noqa: N802 - stands for the runner class, as in the system tests
+    """``python -m hubo_bringup.main`` with every node a stand-in, plus ``args``."""
+    return EntryScriptRun(*STANDINS, *args)
 
 
 def test_duration_run_records_and_stops_by_itself(tmp_path):
@@ -63,8 +28,9 @@ def test_duration_run_records_and_stops_by_itself(tmp_path):
     run = Run('--duration', '3', '--record', str(bag))
     try:
         assert run.wait_line('ready in', 40.0), run.text
+        code = run.wait(timeout=30.0)
     finally:
-        code = run.stop(timeout=30.0)
+        run.stop()
     assert code == 0, run.text
     status = next(line for line in run.lines if 'ready in' in line)
     for name in ('hubo_kinematics (pid', 'hubo_trajectory (pid', 'hubo_dynamics (pid',
@@ -110,11 +76,10 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
         children = psutil.Process(run.proc.pid).children(recursive=True)
         t_int = time.monotonic()
         run.proc.send_signal(signal.SIGINT)
-        code = run.stop(timeout=20.0)
+        code = run.wait(timeout=20.0)
         took = time.monotonic() - t_int
     finally:
-        if run.proc.poll() is None:
-            run.stop(timeout=1.0)
+        run.stop()
     assert code == 0, run.text
     assert took < 8.0
     assert not [c for c in children if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
@@ -141,10 +106,9 @@ def test_no_standby_restarts_cold():
             time.sleep(0.05)
         assert run.text.count('standin dynamics up') == 2, run.text
         run.proc.send_signal(signal.SIGINT)
-        assert run.stop(timeout=20.0) == 0, run.text
+        assert run.wait(timeout=20.0) == 0, run.text
     finally:
-        if run.proc.poll() is None:
-            run.stop(timeout=1.0)
+        run.stop()
 
 
 def test_a_node_that_never_starts_fails_for_good(tmp_path):
