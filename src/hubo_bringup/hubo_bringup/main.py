@@ -174,7 +174,10 @@ class SuiteClient:
         self._future = None
         self._future_t = None
         self.recorder_counts = {}
-        self.wait_for_recording = record and 'trajectory' in keys
+        # With the trajectory node running every node streams: the first motion waits until
+        # the recorder receives each stream (its DDS discovery of each publisher is done).
+        self.recorded_streams = [t for k in keys for t in NODES[k].streams] \
+            if record and 'trajectory' in keys else []
         from rclpy.qos import DurabilityPolicy, QoSProfile
         from std_msgs.msg import String
         self.String = String
@@ -199,8 +202,8 @@ class SuiteClient:
         services = {n for n, _ in self.node.get_service_names_and_types()}
         missing = [n for n in self.expected if n not in names]
         missing += [s for s in self.services if s not in services]
-        if self.wait_for_recording and not self.recorder_counts.get('/joint_states'):
-            missing.append('recorder receiving /joint_states')
+        missing += [f'recorder receiving {t}' for t in self.recorded_streams
+                    if not self.recorder_counts.get(t)]
         if self.play_client is not None and not self.play_client.service_is_ready():
             missing.append('/hubo/play_motion (client)')
         return missing

@@ -17,22 +17,30 @@ PACKAGE_NAME = 'hubo_bringup'
 
 @dataclass(frozen=True)
 class NodeInfo:
-    """One node of the suite: ROS node name, Python module (``main()``), services it serves."""
+    """
+    One node of the suite: ROS node name, Python module (``main()``), services, streams.
+
+    ``streams``: the topics it publishes continuously while the trajectory node runs (the
+    entry script waits until the recorder receives each before it plays a motion).
+    """
 
     key: str
     name: str
     module: str
     services: tuple = ()
+    streams: tuple = ()
 
 
 NODES = {
     'kinematics': NodeInfo('kinematics', 'hubo_kinematics', 'hubo_kinematics.node',
                            ('/hubo/compute_fk', '/hubo/solve_ik')),
     'trajectory': NodeInfo('trajectory', 'hubo_trajectory', 'hubo_trajectory.node',
-                           ('/hubo/play_motion',)),
-    'dynamics': NodeInfo('dynamics', 'hubo_dynamics', 'hubo_dynamics.node', ()),
+                           ('/hubo/play_motion',), ('/joint_states',)),
+    'dynamics': NodeInfo('dynamics', 'hubo_dynamics', 'hubo_dynamics.node', (),
+                         ('/hubo/joint_torques',)),
     'vibration': NodeInfo('vibration', 'hubo_vibration', 'hubo_vibration.node',
-                          ('/hubo/vibration/inject_disturbance',)),
+                          ('/hubo/vibration/inject_disturbance',),
+                          ('/hubo/vibration/state', '/hubo/vibration/open_loop')),
 }
 RECORDER = NodeInfo('recorder', 'hubo_recorder', 'hubo_bringup.recorder', ())
 SINGLE_PROCESS = NodeInfo('suite', 'hubo_suite', 'hubo_bringup.single_process', ())
