@@ -43,6 +43,14 @@ RESTART_GOAL_S = 2.0
 STALL_GAP_S = 0.1      # [s] a longer gap in a 100-200 Hz stream is reported
 FK_PERIOD_S = 0.05
 FK_TIMEOUT_S = 1.0
+# [s] A restart window opens this long before the kill: a writer SIGKILLed during publish()
+# may have handed its last sample to one reader and not to the other (once in 100 kills of a
+# bare 200 Hz publisher read by two subscribers; in the suite once, in a CI run).
+IN_FLIGHT_S = 0.05
+# [s] The killed node may still publish this long after the harness took the kill time (a
+# message stamped 17 ms after it was seen); its successor starts after the supervisor's first
+# back-off (0.1 s), so output stamped later than this is the successor's.
+KILL_TAKES_S = 0.05
 
 
 def header_stamp_ns(raw):
@@ -190,6 +198,23 @@ def first_after(times, t):
     return next((x for x in times if x > t), None)
 
 
+def first_stamped_after(msgs, t):
+    """
+    Receive time [s] of the first of ``msgs`` stamped after ``t`` [s] (None if none).
+
+    ``msgs``: (receive time [ns], header stamp [ns]). A restarted node stamps its output from
+    its own start on, so after a kill (``t`` = kill time + KILL_TAKES_S) these are its
+    messages, not the killed node's last ones delivered late (up to 0.11 s after the kill).
+
+    >>> first_stamped_after([(5_000_000_000, 1), (7_000_000_000, 4_000_000_000),
+    ...                      (6_000_000_000, 3_000_000_000)], 2.0)
+    6.0
+    """
+    cut = t * 1e9
+    first = min((r for r, s in msgs if s > cut), default=None)
+    return None if first is None else first * 1e-9
+
+
 @dataclass
 class Kill:
     """One SIGKILL of a node and what followed (wall times [s]; None: not seen)."""
@@ -236,14 +261,15 @@ class KillNodesResult:
     # restarted publisher later than the watcher did)
     missing_in_bag: dict = field(default_factory=dict)
     lost_at_rediscovery: dict = field(default_factory=dict)
-    windows: dict = field(default_factory=dict)       # topic: [(kill, first message again)]
-    # topic: per kill of a node feeding it, (kill [s], the bag's gap around the kill [s], first
-    # message after the kill in the bag [s from the kill], the same in the separate subscriber)
+    windows: dict = field(default_factory=dict)  # topic: [(kill - IN_FLIGHT_S, message again)]
+    # topic: per kill of a node feeding it, (kill [s], the bag's gap that the restarted node's
+    # first message ends [s], that message's receive time in the bag [s from the kill], the
+    # same in the separate subscriber)
     restart_gaps: dict = field(default_factory=dict)
     t_back: float = None            # 0.5 s after the last restart window closed [s]
     tail_counts: dict = field(default_factory=dict)  # topic: (bag, watcher) stamped after t_back
     missing_in_watcher: dict = field(default_factory=dict)
-    # topic: gaps [s] > STALL_GAP_S in the bag not at a kill of a node feeding the topic
+    # topic: (gap [s], start [s]) > STALL_GAP_S in the bag outside the topic's restart windows
     gaps_elsewhere: dict = field(default_factory=dict)
     exit_code: int = None
     stop_s: float = None
@@ -314,35 +340,47 @@ def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_
             run.stop()
             res.text = run.text
         watcher.close()
-    _compare(res, bag, watcher)
+    compare(res, read_bag_streams(bag), watcher.received)
     return res
 
 
-def _compare(res, bag, watcher):
-    streams = read_bag_streams(bag)
+def compare(res, streams, received):
+    """
+    Fill ``res`` (its ``kills`` given) from the bag's and the separate subscriber's messages.
+
+    ``streams`` and ``received``: topic -> [(receive time [ns], header stamp [ns])] of the bag
+    and of the separate subscriber.
+    """
     for k in res.kills:
         topic = NODE_OUTPUT[k.node]
         if topic in streams:
-            k.t_output_bag = first_after(sorted(t * 1e-9 for t, _ in streams[topic]),
-                                         k.t_kill + 0.05)
+            k.t_output_bag = first_stamped_after(streams[topic], k.t_kill + KILL_TAKES_S)
+            k.t_output = first_stamped_after(received[topic], k.t_kill + KILL_TAKES_S)
     t_back = 0.0
     for topic in STREAMS:
         in_bag = streams[topic]
-        got = list(watcher.received[topic])
+        got = list(received[topic])
         times = sorted(t * 1e-9 for t, _ in in_bag)
         res.counts_bag[topic] = len(in_bag)
         res.counts_watcher[topic] = len(got)
         res.gaps[topic] = longest_gap(times)
         res.gaps_watcher[topic] = longest_gap(sorted(t * 1e-9 for t, _ in got))
-        # Restart windows of the topic: from a kill of a node feeding it until both the bag and
-        # the watcher have its messages again.
+        # Restart windows of the topic: from just before a kill of a node feeding it (its last
+        # sample may be half delivered, IN_FLIGHT_S) until both the bag and the watcher have
+        # the restarted node's messages; in header stamps, until the bag's first message of
+        # the restarted node (from there on the recorder is matched, reliable and in order).
         kills = [k.t_kill for k in res.kills if topic in INTERRUPTS[k.node]]
-        w_times = sorted(t * 1e-9 for t, _ in got)
-        windows, res.restart_gaps[topic] = [], []
+        windows, stamp_windows, res.restart_gaps[topic] = [], [], []
         for t in kills:
-            bag_after, w_after = first_after(times, t + 0.05), first_after(w_times, t + 0.05)
-            windows.append((t, max(bag_after or float('inf'), w_after or float('inf'))))
-            before = max((x for x in times if x <= t), default=None)
+            bag_after = first_stamped_after(in_bag, t + KILL_TAKES_S)
+            w_after = first_stamped_after(got, t + KILL_TAKES_S)
+            windows.append((t - IN_FLIGHT_S,
+                            max(bag_after or float('inf'), w_after or float('inf'))))
+            cut = int((t + KILL_TAKES_S) * 1e9)
+            stamp_windows.append((int((t - IN_FLIGHT_S) * 1e9),
+                                  min((s for _, s in in_bag if s > cut), default=2 ** 63)))
+            before = None if bag_after is None else \
+                max((x for x in times if x < bag_after), default=None)
             res.restart_gaps[topic].append((
                 t, None if before is None or bag_after is None else bag_after - before,
                 None if bag_after is None else bag_after - t,
@@ -353,22 +391,22 @@ def _compare(res, bag, watcher):
         w_stamps = {s for _, s in got}
         # Messages published before both subscribers were matched count for neither.
         start = max(min(bag_stamps, default=0), min(w_stamps, default=0))
-        missing = [r * 1e-9 for r, s in got if s >= start and s not in bag_stamps]
-        inside = [t for t in missing if any(a <= t <= b for a, b in windows)]
+        missing = [(r * 1e-9, s) for r, s in got if s >= start and s not in bag_stamps]
+        inside = [r for r, s in missing if any(a <= s < b for a, b in stamp_windows)]
         res.lost_at_rediscovery[topic] = sorted(inside)
-        res.missing_in_bag[topic] = sorted(t for t in missing if t not in set(inside))
+        res.missing_in_bag[topic] = sorted(r for r, _ in missing if r not in set(inside))
         res.missing_in_watcher[topic] = sorted(
             r * 1e-9 for r, s in in_bag if s >= start and s not in w_stamps)
         res.gaps_elsewhere[topic] = [
             (round(b - a, 3), a) for a, b in zip(times[:-1], times[1:])
-            if b - a > STALL_GAP_S and not any(abs(a - t) < 0.1 for t in kills)]
+            if b - a > STALL_GAP_S and not any(a <= end and b >= t0 for t0, end in windows)]
     # After the last restart both subscribers are matched to every publisher: same messages.
     # (Counted by header stamp, so a message near the boundary counts for both or neither.)
     res.t_back = t_back + 0.5
     cut = int(res.t_back * 1e9)
     for topic in STREAMS:
         res.tail_counts[topic] = (sum(1 for _, s in streams[topic] if s > cut),
-                                  sum(1 for _, s in watcher.received[topic] if s > cut))
+                                  sum(1 for _, s in received[topic] if s > cut))
 
 
 @dataclass

@@ -11,7 +11,8 @@ recorder-kill run), set at fixture time.
    answers, /joint_states, /hubo/joint_torques, /hubo/vibration/state); the bag's gaps longer
    than a stall lie at the kills only and last no longer than that node's restart. Then SIGINT:
    exit 0, metadata.yaml written, every message the separate subscriber got is in the bag
-   (matched by header stamp).
+   (matched by header stamp), but for the restart windows: a killed publisher's last sample can
+   reach one subscriber only, and the two match the restarted one at different times.
 2. The same walk, SIGKILL of the recorder: the unclosed bag reads back with
    ``hubo_bringup.bag.recover_bag``; only what the recorder received after its last flush is
    missing from it.
@@ -127,9 +128,13 @@ def test_sigint_leaves_a_complete_bag(kill_run):
         assert res.counts_watcher[topic] > 1000, (topic, res.counts_watcher)
         assert res.counts_bag[topic] == topics[topic][1]
         # Every message the separate subscriber received is in the bag, except during a
-        # restart window (kill .. first message in the bag again): there the two subscribers
+        # restart window (from the killed publisher's last, maybe half-delivered sample just
+        # before the kill until the first message in the bag again): there the two subscribers
         # match the restarted publisher at different times (DDS discovery, volatile QoS).
-        assert res.missing_in_bag[topic] == [], (topic, res.missing_in_bag[topic][:5])
+        assert res.missing_in_bag[topic] == [], (
+            topic, [round(t, 4) for t in res.missing_in_bag[topic][:5]],
+            'kills:', [(k.node, round(k.t_kill, 4)) for k in res.kills],
+            'windows:', [(round(a, 4), round(b, 4)) for a, b in res.windows[topic]])
         # After the last restart: the same messages in both, to the message.
         n_bag, n_watcher = res.tail_counts[topic]
         assert n_bag == n_watcher > 100, (topic, n_bag, n_watcher)
