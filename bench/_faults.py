@@ -392,9 +392,9 @@ def compare(res, streams, received):
         # Messages published before both subscribers were matched count for neither.
         start = max(min(bag_stamps, default=0), min(w_stamps, default=0))
         missing = [(r * 1e-9, s) for r, s in got if s >= start and s not in bag_stamps]
-        inside = [r for r, s in missing if any(a <= s < b for a, b in stamp_windows)]
-        res.lost_at_rediscovery[topic] = sorted(inside)
-        res.missing_in_bag[topic] = sorted(r for r, _ in missing if r not in set(inside))
+        in_window = [any(a <= s < b for a, b in stamp_windows) for _, s in missing]
+        res.lost_at_rediscovery[topic] = sorted(r for (r, _), w in zip(missing, in_window) if w)
+        res.missing_in_bag[topic] = sorted(r for (r, _), w in zip(missing, in_window) if not w)
         res.missing_in_watcher[topic] = sorted(
             r * 1e-9 for r, s in in_bag if s >= start and s not in w_stamps)
         res.gaps_elsewhere[topic] = [
@@ -402,8 +402,9 @@ def compare(res, streams, received):
             if b - a > STALL_GAP_S and not any(a <= end and b >= t0 for t0, end in windows)]
     # After the last restart both subscribers are matched to every publisher: same messages.
     # (Counted by header stamp, so a message near the boundary counts for both or neither.)
+    # (inf when a restarted node's output never came back: no tail, and the tests say why.)
     res.t_back = t_back + 0.5
-    cut = int(res.t_back * 1e9)
+    cut = res.t_back * 1e9
     for topic in STREAMS:
         res.tail_counts[topic] = (sum(1 for _, s in streams[topic] if s > cut),
                                   sum(1 for _, s in received[topic] if s > cut))

@@ -100,3 +100,16 @@ def test_a_stall_is_a_gap_elsewhere_and_the_restart_is_not(run):
 def test_doctests_of_the_fault_helpers():
     failures, tried = doctest.testmod(faults)
     assert tried >= 2 and failures == 0
+
+
+def test_a_node_that_never_comes_back_leaves_open_windows():
+    res = faults.KillNodesResult(kills=[faults.Kill('hubo_vibration', 1, T_KILL)])
+    old = stream(100.0, 105.01)
+    faults.compare(res, {t: list(old) for t in faults.STREAMS},
+                   {t: list(old) for t in faults.STREAMS})
+    kill, = res.kills
+    assert kill.restart_s is None and kill.watcher_restart_s is None
+    (_, gap, bag_back, subscriber_back), = res.restart_gaps[TOPIC]
+    assert gap is None and bag_back is None and subscriber_back is None
+    assert res.tail_counts[TOPIC] == (0, 0)
+    assert res.missing_in_bag[TOPIC] == []

@@ -13,14 +13,14 @@ logged (once per kind, then at most every 5 s) and skipped.
 
 import collections
 import enum
-import os
 import time
 
 from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.plan import Plan, PlanError
 from hubo_dynamics.rnea import LegDynamics, rnea_fast, rnea_robot
 from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import duration_to_seconds, PLAN_QOS, run_node, STREAM_QOS
+from hubo_kinematics.ros_common import (duration_to_seconds, PLAN_QOS, run_node, stream_executor,
+                                        STREAM_QOS)
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
@@ -183,18 +183,9 @@ class DynamicsNode(Node):
         self.get_logger().info(f'plan of {len(times)} points, {plan.duration:.3f} s: torques out')
 
 
-def _executor():
-    """Return the executor: rclpy's EventsExecutor, or SingleThreaded if asked (see bench)."""
-    import rclpy.executors
-    if os.environ.get('HUBO_DYNAMICS_EXECUTOR', 'events') == 'single':
-        return rclpy.executors.SingleThreadedExecutor()
-    from rclpy.experimental import EventsExecutor
-    return EventsExecutor()
-
-
 def main(args=None):
     """Console script ``dynamics_node``."""
-    run_node(DynamicsNode, args=args, executor_factory=_executor)
+    run_node(DynamicsNode, args=args, executor_factory=stream_executor)
 
 
 if __name__ == '__main__':

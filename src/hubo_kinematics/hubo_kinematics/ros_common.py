@@ -4,6 +4,7 @@ ROS 2 plumbing shared by every node of the suite: QoS profiles, message helpers,
 This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 """
 
+import os
 import signal
 import sys
 
@@ -28,6 +29,21 @@ SERVICE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          history=HistoryPolicy.KEEP_LAST)
 
 SPIN_PERIOD_S = 0.2
+# Executor of the stream nodes (trajectory, dynamics, vibration): 'events' (default) or 'single'.
+EXECUTOR_ENV = 'HUBO_EXECUTOR'
+
+
+def stream_executor():
+    """
+    Return the executor of a stream node: rclpy's EventsExecutor, or SingleThreaded on request.
+
+    The EventsExecutor has the lower jitter at 1 kHz (bench/trajectory, bench/dynamics measure
+    both); ``$HUBO_EXECUTOR=single`` selects rclpy's SingleThreadedExecutor instead.
+    """
+    if os.environ.get(EXECUTOR_ENV, 'events') == 'single':
+        return rclpy.executors.SingleThreadedExecutor()
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor()
 
 
 def seconds_to_duration(t, duration_type):

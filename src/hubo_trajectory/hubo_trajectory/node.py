@@ -25,16 +25,14 @@ unreachable target, joint limits) answers success=false with the reason and chan
 Parameters: see hubo_trajectory.settings.SPECS (validated on every change).
 """
 
-import os
 
 from builtin_interfaces.msg import Duration as DurationMsg, Time as TimeMsg
 from hubo_interfaces.srv import PlayMotion
 from hubo_kinematics.model import load_model
 from hubo_kinematics.ros_common import (PLAN_QOS, run_node, seconds_to_duration, SERVICE_QOS,
-                                        STREAM_QOS)
+                                        stream_executor, STREAM_QOS)
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterType, SetParametersResult)
-import rclpy
 from rclpy.node import Node
 from sensor_msgs.msg import JointState as JointStateMsg
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -47,7 +45,6 @@ from .settings import default_settings, DOUBLE, DOUBLE_ARRAY, INTEGER, SPECS, va
 TYPES = {DOUBLE: ParameterType.PARAMETER_DOUBLE, INTEGER: ParameterType.PARAMETER_INTEGER,
          DOUBLE_ARRAY: ParameterType.PARAMETER_DOUBLE_ARRAY}
 NODE_ONLY = ('rate', 'initial_motion')
-EXECUTOR_ENV = 'HUBO_EXECUTOR'
 MAX_CATCH_UP_S = 0.1  # [s] a late tick publishes the samples it missed, up to this much
 
 
@@ -187,17 +184,9 @@ def _time_msg(ns):
     return TimeMsg(sec=ns // NS, nanosec=ns % NS)
 
 
-def _executor():
-    """Return an EventsExecutor (low jitter at 1 kHz); SingleThreaded if $HUBO_EXECUTOR=single."""
-    if os.environ.get(EXECUTOR_ENV, 'events') == 'single':
-        return rclpy.executors.SingleThreadedExecutor()
-    from rclpy.experimental import EventsExecutor
-    return EventsExecutor()
-
-
 def main(args=None):
     """Console script ``trajectory_node``."""
-    run_node(TrajectoryNode, args=args, executor_factory=_executor)
+    run_node(TrajectoryNode, args=args, executor_factory=stream_executor)
 
 
 if __name__ == '__main__':

@@ -12,7 +12,7 @@ import time
 
 from hubo_interfaces.srv import InjectDisturbance
 from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import run_node, SERVICE_QOS, STREAM_QOS
+from hubo_kinematics.ros_common import run_node, SERVICE_QOS, stream_executor, STREAM_QOS
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor, ParameterType,
                                 SetParametersResult)
@@ -188,14 +188,9 @@ class VibrationNode(Node):
         return super().destroy_node()
 
 
-def _executor():
-    from rclpy.experimental import EventsExecutor
-    return EventsExecutor()
-
-
 def main(args=None):
     """Console script ``vibration_node``."""
-    run_node(VibrationNode, args=args, executor_factory=_executor)
+    run_node(VibrationNode, args=args, executor_factory=stream_executor)
 
 
 if __name__ == '__main__':
