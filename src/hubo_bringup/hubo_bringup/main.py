@@ -31,6 +31,10 @@ from .suite import child_environment, default_params_file, module_available, MOT
 from .supervisor import ProcessSpec, RestartPolicy, Supervisor
 
 READY_TIMEOUT_S = 60.0
+# [s] The first motion waits at most this long, once the nodes are up, for the warm standbys
+# to join: every participant that joins stalls the others' sends for up to 0.33 s (Fast DDS's
+# shared-memory port health check, docs/benchmarks.md "Faults"), so they join before the walk.
+STANDBY_JOIN_WAIT_S = 20.0
 STANDBY_MODULE = 'hubo_bringup.standby'
 PLAY_RETRY_S = 2.0
 PLAY_ATTEMPTS = 5
@@ -302,12 +306,21 @@ def run(args):
     t0 = time.monotonic()
     sup.start()
     ready = False
+    t_up = None       # when the nodes were first all up [s, monotonic]
     try:
         while sup.poll():
             client.spin(0.05)
             now = time.monotonic()
             if not ready:
                 missing = client.missing()
+                first = playlist is not None and playlist.t_start is None
+                if not missing and first and sup.standbys_pending():
+                    if t_up is None:
+                        t_up = now
+                        sup.say(f'nodes up; waiting for {sup.standbys_pending()} warm '
+                                'standby(s) to join before the first motion')
+                    if now - t_up < STANDBY_JOIN_WAIT_S:
+                        continue
                 if not missing:
                     ready = True
                     if playlist is None or playlist.t_start is None:

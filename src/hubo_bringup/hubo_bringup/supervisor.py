@@ -378,6 +378,10 @@ class Supervisor:
         """0 when no child failed for good, else 1."""
         return 1 if self._gave_up else 0
 
+    def standbys_pending(self):
+        """How many of the standbys kept have not reported ready (STANDBY_READY) yet."""
+        return sum(1 for s in self.standbys if not (s.running and s.pid in self._ready_pids))
+
     def status(self):
         """Short text: every child with its pid (or state) and restart count."""
         parts = []

@@ -53,6 +53,9 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
     run = Run('--record', str(bag))
     try:
         assert run.wait_line('playing walk:', 40.0), run.text
+        # The first motion waits for both warm standbys to join (a joining participant stalls
+        # the others' sends once; docs/benchmarks.md, "Faults").
+        assert run.text[:run.text.index('playing walk:')].count('standby waiting') == 2, run.text
         time.sleep(1.0)                       # some of the walk recorded before the kill
         victim = run.child('hubo_trajectory')
         assert victim is not None

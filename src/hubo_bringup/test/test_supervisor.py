@@ -209,16 +209,19 @@ def test_children_die_with_a_killed_supervisor(tmp_path):
 # JSON command line from stdin and "becomes" it (prints its last argument), then runs like TRAP;
 # exits 0 at end of input or on a signal.
 FAKE_STANDBY = textwrap.dedent("""
-    import json, os, signal, sys, time
+    import json, os, signal, sys, threading, time
     def bye(signum, frame):
         sys.exit(0)
     signal.signal(signal.SIGINT, bye)
     signal.signal(signal.SIGTERM, bye)
-    hold = sys.argv[1] if len(sys.argv) > 1 else ''
-    if hold and not os.path.exists(hold):
-        open(hold, 'w').close()          # the first one started stays unready
-    else:
+    gate = sys.argv[1] if len(sys.argv) > 1 else ''
+    def report_ready():
+        # Given a gate directory, a standby reports ready once the test creates <gate>/<pid>
+        # (which standby is ready must not depend on which process the scheduler runs first).
+        while gate and not os.path.exists(os.path.join(gate, str(os.getpid()))):
+            time.sleep(0.01)
         print('standby waiting', os.getpid(), flush=True)
+    threading.Thread(target=report_ready, daemon=True).start()
     line = sys.stdin.readline()
     if not line:
         sys.exit(0)
@@ -277,19 +280,22 @@ def test_a_ready_standby_is_used_before_an_older_unready_one(tmp_path):
     out = io.StringIO()
     specs = [ProcessSpec(name, [PY, '-c', TRAP], warm=True) for name in ('a', 'b')]
     sup = Supervisor(specs, RestartPolicy(backoff_initial=0.02), out=out,
-                     standby=standby_spec(FAKE_STANDBY, str(tmp_path / 'hold')),
+                     standby=standby_spec(FAKE_STANDBY, str(tmp_path)),
                      standby_count=2, standby_respawn=0.02)
     sup.start()
     try:
         assert wait_output(out, '[a] ready') and wait_output(out, '[b] ready')
         older, younger = sup.standbys            # spawned in this order: older stays unready
         unready, ready = older.pid, younger.pid
+        (tmp_path / str(ready)).touch()
         assert wait_output(out, f'standby waiting {ready}')
+        assert sup.standbys_pending() == 1       # the older one has not reported ready
         sup.children['a'].proc.send_signal(signal.SIGKILL)
         assert poll_until(sup, lambda: sup.children['a'].starts == 2)
         assert sup.children['a'].pid == ready and older.pid == unready
         # The replacement reports ready too: it is preferred to the older, unready one again.
         assert poll_until(sup, lambda: younger.running and younger.pid != ready)
+        (tmp_path / str(younger.pid)).touch()
         assert wait_output(out, f'standby waiting {younger.pid}')
         replacement = younger.pid
         sup.children['b'].proc.send_signal(signal.SIGKILL)
@@ -303,19 +309,19 @@ def test_a_ready_standby_is_used_before_an_older_unready_one(tmp_path):
 
 def test_an_unready_standby_is_still_used_rather_than_a_cold_start(tmp_path):
     out = io.StringIO()
-    hold = tmp_path / 'hold'
     sup = Supervisor([ProcessSpec('a', [PY, '-c', TRAP], warm=True)],
                      RestartPolicy(backoff_initial=0.02), out=out,
-                     standby=standby_spec(FAKE_STANDBY, str(hold)), standby_count=1)
+                     standby=standby_spec(FAKE_STANDBY, str(tmp_path)), standby_count=1)
     sup.start()
     try:
         assert wait_output(out, '[a] ready')
-        assert poll_until(sup, hold.exists)      # the standby runs, and never reports ready
+        assert poll_until(sup, lambda: sup.standbys[0].running)   # never reports ready
         unready = sup.standbys[0].pid
         sup.children['a'].proc.send_signal(signal.SIGKILL)
         assert poll_until(sup, lambda: sup.children['a'].starts == 2)
         assert sup.children['a'].pid == unready and sup.warm_restarts == 1
         assert 'standby waiting' not in out.getvalue()
+        assert sup.standbys_pending() == 1       # used: its replacement is not ready either
     finally:
         sup.shutdown()
 
