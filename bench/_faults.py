@@ -325,7 +325,9 @@ def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_
             k.standby_pid = int(m.group(1)) if m else None
             new = run.child(name, not_pid=victim.pid)
             k.new_pid = new.pid if new is not None else None
-            k.t_output = _wait_output(watcher, NODE_OUTPUT[name], k.t_kill + 0.05,
+            # (For a stream, compare() replaces this receive time by the first message stamped
+            # after the kill; waiting for it here only paces the kills.)
+            k.t_output = _wait_output(watcher, NODE_OUTPUT[name], k.t_kill + KILL_TAKES_S,
                                       restart_timeout)
             res.kills.append(k)
             log(f'killed {name}: restart {k.restart_s}')
@@ -382,7 +384,7 @@ def compare(res, streams, received):
             before = None if bag_after is None else \
                 max((x for x in times if x < bag_after), default=None)
             res.restart_gaps[topic].append((
-                t, None if before is None or bag_after is None else bag_after - before,
+                t, None if before is None else bag_after - before,
                 None if bag_after is None else bag_after - t,
                 None if w_after is None else w_after - t))
         res.windows[topic] = windows

@@ -301,12 +301,12 @@ class Supervisor:
             child.failures = 0
         child.failures += 1
         how = describe_returncode(code)
-        if not spec.essential and (not spec.restart or
-                                   child.failures > self.policy.max_restarts):
+        gives_up = not spec.restart or child.failures > self.policy.max_restarts
+        if gives_up and not spec.essential:
             child.failed = True
             self.say(f'{spec.name} {how}: failed for good; going on without it')
             return
-        if not spec.restart or child.failures > self.policy.max_restarts:
+        if gives_up:
             child.failed = True
             self._gave_up.append(spec.name)
             limit = '' if not spec.restart else \

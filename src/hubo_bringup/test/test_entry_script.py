@@ -11,7 +11,7 @@ from hubo_bringup.bag import bag_summary, read_messages
 from hubo_bringup.main import bag_path_for, build_parser, build_specs, main, standby_spec
 from hubo_bringup.single_process import node_factory
 from hubo_bringup.suite import NODES
-from hubo_kinematics.testing import EntryScriptRun, find_child
+from hubo_kinematics.testing import EntryScriptRun
 import psutil
 import pytest
 
@@ -67,7 +67,7 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
         # The standby process became the node: it carries the node's command line now.
         standby_pid = int(re.search(r'hubo_trajectory \(restart 1\) in the warm standby '
                                     r'\(pid (\d+)\)', run.text).group(1))
-        new = find_child(run.proc.pid, 'hubo_trajectory', 10.0, not_pid=victim.pid)
+        new = run.child('hubo_trajectory', 10.0, not_pid=victim.pid)
         assert new is not None and new.pid == standby_pid, run.text
         assert run.wait_line('playing walk again', 10.0), run.text
         # The motion is requested again once the new trajectory node is up.
@@ -101,7 +101,7 @@ def test_no_standby_restarts_cold():
         victim = run.child('hubo_dynamics')
         victim.send_signal(signal.SIGKILL)
         assert run.wait_line('restarting hubo_dynamics (restart 1)', 10.0), run.text
-        new = find_child(run.proc.pid, 'hubo_dynamics', 10.0, not_pid=victim.pid)
+        new = run.child('hubo_dynamics', 10.0, not_pid=victim.pid)
         assert new is not None and new.cmdline()[1:3] == ['-m', 'standin_node']
         assert 'warm standby' not in run.text
         deadline = time.monotonic() + 20.0     # the new process up before the SIGINT

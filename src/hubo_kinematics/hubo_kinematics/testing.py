@@ -220,16 +220,8 @@ class EntryScriptRun:
         return '\n'.join(list(self.lines))
 
     def wait_line(self, text, timeout):
-        """Wait up to ``timeout`` [s] for a line containing ``text``."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if any(text in line for line in list(self.lines)):
-                return True
-            if self.proc.poll() is not None:
-                time.sleep(0.2)
-                return any(text in line for line in list(self.lines))
-            time.sleep(0.05)
-        return False
+        """Wait up to ``timeout`` [s] for a line containing ``text``; True if one came."""
+        return self.wait_for(re.escape(text), timeout) is not None
 
     def find(self, pattern, after=0.0):
         """Wall time [s] of the first line matching regex ``pattern`` at or after ``after``."""

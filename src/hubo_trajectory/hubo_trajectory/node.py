@@ -25,7 +25,6 @@ unreachable target, joint limits) answers success=false with the reason and chan
 Parameters: see hubo_trajectory.settings.SPECS (validated on every change).
 """
 
-
 from builtin_interfaces.msg import Duration as DurationMsg, Time as TimeMsg
 from hubo_interfaces.srv import PlayMotion
 from hubo_kinematics.model import load_model
