@@ -1,6 +1,6 @@
 # Source this file (bash) to use the hubo_ws workspace:  source scripts/env.sh
 # Activates the ROS 2 underlay (apt Jazzy in /opt/ros/jazzy, else the PyPI wheels in .venv),
-# keeps DDS discovery on this machine and sources the workspace overlay when it is built.
+# keeps DDS on loopback (the suite's profile) and sources the workspace overlay when it is built.
 _hubo_ws="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 _hubo_nounset=0; case $- in *u*) _hubo_nounset=1; set +u;; esac
 
@@ -17,10 +17,14 @@ if [ -f "$_hubo_ws/.venv/bin/activate" ]; then
       export CMAKE_PREFIX_PATH="$VIRTUAL_ENV${CMAKE_PREFIX_PATH:+:$CMAKE_PREFIX_PATH}";; esac
   fi
 fi
-# Network rule: DDS discovery stays on this machine.
-export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-37}"
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
+# Network rule: DDS stays on loopback. The suite's Fast DDS profile (one UDPv4 transport on
+# 127.0.0.1, unicast discovery, no shared memory; src/hubo_kinematics/hubo_kinematics/dds.py
+# says why), or the stock ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST with HUBO_DDS=localhost.
+eval "$(python3 "$_hubo_ws/src/hubo_kinematics/hubo_kinematics/dds.py")" || {
+  echo "env.sh: could not set the DDS environment; using LOCALHOST discovery" >&2
+  export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; unset FASTRTPS_DEFAULT_PROFILES_FILE; }
 export PYTHONUNBUFFERED=1
 if [ -z "${HUBO_ENV_NO_INSTALL:-}" ] && [ -f "$_hubo_ws/install/setup.bash" ]; then
   source "$_hubo_ws/install/setup.bash"

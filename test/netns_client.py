@@ -3,7 +3,7 @@
 Client of the across-hosts test (test_across_hosts.py), run inside network namespace B.
 
 Calls ``/hubo/solve_ik`` and ``/hubo/compute_fk`` (served by the kinematics node in namespace
-A), starts the ``swing`` motion on the local trajectory node (``/hubo/play_motion``), then
+A), starts the ``swing`` motion (``--play``) on the local trajectory node, then
 listens to ``/joint_states`` (published here, in B) and ``/hubo/joint_torques`` (published by the
 dynamics node in A from the joint states it received across the link) for ``--listen`` seconds.
 Prints one line ``RESULT <json>`` with what it saw, and exits 0 (the test judges the result).
@@ -35,6 +35,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1])
     parser.add_argument('--listen', type=float, default=5.0, help='[s] listening time')
     parser.add_argument('--timeout', type=float, default=30.0, help='[s] discovery bound')
+    parser.add_argument('--play', default='swing',
+                        help='motion to start (looping) before listening; "" starts none')
     args = parser.parse_args()
 
     import rclpy
@@ -80,8 +82,8 @@ def main():
             JointState, '/joint_states',
             lambda msg: states.__setitem__(stamp_ns(msg), list(msg.position)), STREAM_QOS)
         node.create_subscription(JointState, '/hubo/joint_torques', torques.append, STREAM_QOS)
-        if out['play_motion_found_s'] is not None:
-            answer = call(executor, play, PlayMotion.Request(motion='swing', loop=True,
+        if args.play and out['play_motion_found_s'] is not None:
+            answer = call(executor, play, PlayMotion.Request(motion=args.play, loop=True,
                                                              speed=1.0), 10.0)
             out['play'] = answer.message if answer else 'no answer'
         listen_end = time.monotonic() + args.listen

@@ -23,29 +23,24 @@ skipped with the reason otherwise.
 The namespaces are deleted in ``finally`` (deleting A removes the veth pair).
 """
 
-import contextlib
 import json
 import os
 from pathlib import Path
-import shutil
-import signal
+import shlex
 import subprocess
 import sys
-import threading
 import time
 
+from netns import Namespaces, Process, skip_reason
 import pytest
 
 DOMAIN = 28
 ADDRESS_A, ADDRESS_B, PREFIX = '10.231.0.1', '10.231.0.2', 30
-VETH_A, VETH_B = 'hubo_va', 'hubo_vb'
 LISTEN_S = 6.0             # [s] the client listens to the torque stream this long
 CLIENT_TIMEOUT_S = 120.0   # [s] bound on the whole client run
-STOP_TIMEOUT_S = 10.0
 MIN_TORQUES = 200          # 200 Hz /joint_states for 6 s gives about 1200
 MIN_BYTES_PER_TORQUE = 300  # [B] a 12-joint JointState with effort is about 600 B on the wire
 HERE = Path(__file__).resolve().parent
-PRIVATE_HOSTS = True       # own /dev/shm and hostname per emulated host
 STARTUP_TIMEOUT_S = 30.0
 # [s] host A's participants exist this long before host B's start. Measured here: when the
 # client in B started while A's nodes were still starting, LOCALHOST + ROS_STATIC_PEERS
@@ -53,169 +48,40 @@ STARTUP_TIMEOUT_S = 30.0
 START_GAP_S = 1.0
 
 
-def _ip(*args, check=True):
-    return subprocess.run(['ip', *args], capture_output=True, text=True, timeout=30,
-                          check=check)
+def _env(peer, discovery_range, ns=None):
+    """
+    Environment of a process in namespace ``ns``: domain 28, discovery to ``peer`` only.
 
-
-def _skip_reason():
-    if os.name != 'posix' or os.geteuid() != 0:
-        return 'needs root to create network namespaces (ip netns)'
-    for tool, package in (('ip', 'iproute2'), ('unshare', 'util-linux'),
-                          ('nsenter', 'util-linux')):
-        if shutil.which(tool) is None:
-            return f'needs {tool} ({package}) for the emulated hosts'
-    return None
-
-
-class Namespaces:
-    """Two namespaces joined by a veth pair; ``up`` brings addresses and links up."""
-
-    def __init__(self, tag):
-        self.a, self.b = f'hubo_a_{tag}', f'hubo_b_{tag}'
-        self.made = []
-
-    def create(self, link_up=True):
-        for ns in (self.a, self.b):
-            result = _ip('netns', 'add', ns, check=False)
-            if result.returncode != 0:
-                return f'ip netns add {ns} failed: {result.stderr.strip()}'
-            self.made.append(ns)
-        # The veth is created inside A with its peer inside B: it never exists in the root
-        # namespace, and its addresses are set inside the namespaces only.
-        _ip('-n', self.a, 'link', 'add', VETH_A, 'type', 'veth', 'peer', 'name', VETH_B,
-            'netns', self.b)
-        _ip('-n', self.a, 'addr', 'add', f'{ADDRESS_A}/{PREFIX}', 'dev', VETH_A)
-        _ip('-n', self.b, 'addr', 'add', f'{ADDRESS_B}/{PREFIX}', 'dev', VETH_B)
-        for ns, dev in ((self.a, VETH_A), (self.b, VETH_B)):
-            _ip('-n', ns, 'link', 'set', 'lo', 'up')
-            if link_up:
-                _ip('-n', ns, 'link', 'set', dev, 'up')
-        return None
-
-    def links(self, ns):
-        """Interface names in ``ns``."""
-        lines = _ip('-n', ns, '-o', 'link', 'show').stdout.splitlines()
-        return sorted(line.split(':')[1].strip().split('@')[0] for line in lines)
-
-    def counters(self, ns, dev):
-        """(rx_bytes, tx_bytes) of ``dev`` in ``ns``."""
-        out = []
-        for kind in ('rx_bytes', 'tx_bytes'):
-            result = subprocess.run(['ip', 'netns', 'exec', ns, 'cat',
-                                     f'/sys/class/net/{dev}/statistics/{kind}'],
-                                    capture_output=True, text=True, timeout=30, check=True)
-            out.append(int(result.stdout))
-        return tuple(out)
-
-    def delete(self):
-        for ns in reversed(self.made):
-            _ip('netns', 'del', ns, check=False)
-        self.made = []
-
-
-def _env(peer, discovery_range):
-    """Environment of a process in a namespace: domain 28, discovery to ``peer`` only."""
+    ``discovery_range`` 'LOCALHOST' or 'SUBNET': ROS 2's stock settings with
+    ``ROS_STATIC_PEERS``. 'profile': the suite's loopback profile with the peer added, as a user
+    on that host gets it (``python -m hubo_kinematics.dds --static-peers PEER`` run inside
+    ``ns``, so the local address facing the peer is the namespace's own).
+    """
+    from hubo_kinematics import dds
     from hubo_kinematics.testing import child_env
     env = child_env('hubo_kinematics.testing')
+    for key in dds.VARIABLES:
+        env.pop(key, None)
     env.update({'ROS_DOMAIN_ID': os.environ['ROS_DOMAIN_ID'],
-                'ROS_AUTOMATIC_DISCOVERY_RANGE': discovery_range,
-                'ROS_STATIC_PEERS': peer, 'RMW_IMPLEMENTATION': 'rmw_fastrtps_cpp'})
-    env.pop('ROS_LOCALHOST_ONLY', None)
-    env.pop('FASTRTPS_DEFAULT_PROFILES_FILE', None)
-    env.pop('FASTDDS_DEFAULT_PROFILES_FILE', None)
+                'RMW_IMPLEMENTATION': 'rmw_fastrtps_cpp'})
+    if discovery_range != 'profile':
+        env.update({'ROS_AUTOMATIC_DISCOVERY_RANGE': discovery_range, 'ROS_STATIC_PEERS': peer})
+        return env
+    out = subprocess.run(['ip', 'netns', 'exec', ns, sys.executable, '-m', 'hubo_kinematics.dds',
+                          '--static-peers', peer], env=env, capture_output=True, text=True,
+                         timeout=30, check=True).stdout
+    for line in out.splitlines():
+        key, _, value = line.removeprefix('export ').partition('=')
+        env[key] = shlex.split(value)[0]
+    assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SYSTEM_DEFAULT', out
     return env
-
-
-class Process:
-    """
-    A program in namespace ``ns`` with its own /dev/shm (one per emulated host); output drained.
-
-    ``host=None``: ``ip netns exec NS unshare --mount sh -c 'mount tmpfs /dev/shm; exec ...'``,
-    the first process of a host: a private mount namespace with a fresh /dev/shm, so Fast DDS
-    shared memory works inside the host but never between the two hosts (as on two machines;
-    a shared /dev/shm would let the two hosts' participants of equal id open the same
-    shared-memory ports). ``host=<Process>``: ``nsenter`` into that process's network and mount
-    namespaces. Every step execs, so the pid is python's and SIGTERM reaches the node.
-    """
-
-    def __init__(self, ns, args, env, host=None, capture=True):
-        self.name = f'{args[1] if args[0] == "-m" else Path(args[0]).name} in {ns}'
-        if not PRIVATE_HOSTS:
-            cmd = ['ip', 'netns', 'exec', ns, sys.executable, *args]
-        elif host is None:
-            cmd = ['ip', 'netns', 'exec', ns, 'unshare', '--mount', '--uts', '--propagation',
-                   'private', 'sh', '-c',
-                   f'hostname {ns.replace("_", "-")} && mount -t tmpfs -o size=256m '
-                   'hubo_shm /dev/shm && exec "$0" "$@"', sys.executable, *args]
-        else:
-            host.wait_exec()                 # nsenter needs the host's namespaces in place
-            cmd = ['nsenter', '-t', str(host.proc.pid), '-m', '-u', '-n', sys.executable, *args]
-        self.proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE,
-                                     stderr=subprocess.STDOUT, text=True)
-        self.lines = []
-        self.reader = threading.Thread(target=self._read, daemon=True)
-        self.reader.start()
-
-    def wait_exec(self, timeout=10.0):
-        """Wait until the process is python (namespaces entered, /dev/shm mounted)."""
-        python = os.path.realpath(sys.executable)
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            with contextlib.suppress(OSError):
-                if os.path.realpath(f'/proc/{self.proc.pid}/exe') == python:
-                    return
-            assert self.proc.poll() is None, self.tail()
-            time.sleep(0.02)
-        raise AssertionError(f'{self.name} did not start within {timeout} s')
-
-    def wait_line(self, text, timeout):
-        """Wait until a line of the output contains ``text``."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if any(text in line for line in list(self.lines)):
-                return
-            assert self.proc.poll() is None, self.tail()
-            time.sleep(0.05)
-        raise AssertionError(f'{self.name}: no {text!r} within {timeout} s\n{self.tail()}')
-
-    def wait_done(self, timeout):
-        """Wait for a program that ends by itself; return (exit code, output)."""
-        try:
-            code = self.proc.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            code = self.stop()
-        self.reader.join(timeout=5.0)
-        return code, '\n'.join(self.lines)
-
-    def _read(self):
-        with contextlib.suppress(ValueError, OSError):
-            for line in self.proc.stdout:
-                self.lines.append(line.rstrip('\n')[:100_000])
-
-    def stop(self):
-        """SIGTERM (``ip netns exec`` execs the program: the pid is python's), else SIGKILL."""
-        code = self.proc.poll()
-        if code is None:
-            self.proc.send_signal(signal.SIGTERM)
-            try:
-                code = self.proc.wait(timeout=STOP_TIMEOUT_S)
-            except subprocess.TimeoutExpired:
-                self.proc.kill()
-                self.proc.wait()
-                code = 'killed after SIGTERM timeout'
-        self.reader.join(timeout=5.0)
-        return code
-
-    def tail(self, n=15):
-        return f'--- {self.name} ---\n' + '\n'.join(self.lines[-n:])
 
 
 @pytest.fixture(scope='module')
 def domain():
     """Domain 28 for the processes in the namespaces; the environment is restored after."""
     from hubo_kinematics.testing import private_ros_domain
-    reason = _skip_reason()
+    reason = skip_reason()
     if reason:
         pytest.skip(reason)
     with private_ros_domain(DOMAIN) as domain_id:
@@ -232,28 +98,38 @@ def _client(ns, env, host=None, listen=LISTEN_S, timeout=30.0):
     return json.loads(lines[-1][len('RESULT '):]), text
 
 
-@pytest.mark.parametrize('discovery_range', ['LOCALHOST', 'SUBNET'])
+@pytest.mark.parametrize('discovery_range', ['LOCALHOST', 'SUBNET', 'profile'])
 def test_services_and_torques_cross_the_link(domain, discovery_range, capsys):
-    spaces = Namespaces(f'{os.getpid()}_{discovery_range[0].lower()}')
+    spaces = Namespaces(f'{os.getpid()}_{discovery_range[0].lower()}', ADDRESS_A, ADDRESS_B,
+                        PREFIX)
     procs = []
     try:
         failure = spaces.create()
         if failure:
             pytest.skip(failure)
-        assert spaces.links(spaces.a) == sorted(['lo', VETH_A])
-        assert spaces.links(spaces.b) == sorted(['lo', VETH_B])
-        env_a = _env(ADDRESS_B, discovery_range)
-        env_b = _env(ADDRESS_A, discovery_range)
-        procs.append(Process(spaces.a, ['-m', 'hubo_kinematics.node'], env_a))
-        procs.append(Process(spaces.a, ['-m', 'hubo_dynamics.node'], env_a, host=procs[0]))
+        assert spaces.links(spaces.a) == sorted(['lo', spaces.veth_a])
+        assert spaces.links(spaces.b) == sorted(['lo', spaces.veth_b])
+        env_a = _env(ADDRESS_B, discovery_range, spaces.a)
+        env_b = _env(ADDRESS_A, discovery_range, spaces.b)
+        if discovery_range == 'profile':
+            # Host A through the entry script: --static-peers gives its nodes the derived
+            # profile (the nodes' output is prefixed; the line is the same).
+            procs.append(Process(spaces.a, ['-m', 'hubo_bringup.main', '--only',
+                                            'kinematics,dynamics', '--motion', 'none',
+                                            '--standbys', '0', '--static-peers', ADDRESS_B],
+                                 env_a))
+            procs.append(procs[0])
+        else:
+            procs.append(Process(spaces.a, ['-m', 'hubo_kinematics.node'], env_a))
+            procs.append(Process(spaces.a, ['-m', 'hubo_dynamics.node'], env_a, host=procs[0]))
         # Host A up before host B starts (see START_GAP_S).
         procs[0].wait_line('serving /hubo/compute_fk', STARTUP_TIMEOUT_S)
         time.sleep(START_GAP_S)
         procs.append(Process(spaces.b, ['-m', 'hubo_trajectory.node', '--ros-args', '-p',
                                         'initial_motion:=stand'], env_b))
-        before = spaces.counters(spaces.a, VETH_A)
+        before = spaces.counters(spaces.a, spaces.veth_a)
         result, text = _client(spaces.b, env_b, host=procs[2])
-        after = spaces.counters(spaces.a, VETH_A)
+        after = spaces.counters(spaces.a, spaces.veth_a)
         rx, tx = after[0] - before[0], after[1] - before[1]
         logs = text + '\n' + '\n'.join(p.tail() for p in procs)
 
@@ -273,7 +149,7 @@ def test_services_and_torques_cross_the_link(domain, discovery_range, capsys):
         # Both streams crossed the veth: B -> A joint states, A -> B torques.
         assert tx >= MIN_BYTES_PER_TORQUE * result['torques'], (tx, result['torques'])
         assert rx >= MIN_BYTES_PER_TORQUE * result['torques'], (rx, result['torques'])
-        codes = {p.name: p.stop() for p in procs}
+        codes = {p.name: p.stop() for p in dict.fromkeys(procs)}
         assert all(code == 0 for code in codes.values()), (codes, logs)
         with capsys.disabled():
             print(f'\nacross hosts ({discovery_range} + ROS_STATIC_PEERS): services found '
@@ -294,7 +170,7 @@ def test_services_and_torques_cross_the_link(domain, discovery_range, capsys):
 
 def test_no_link_no_discovery(domain):
     """Control: with the veth down, the client in B finds no service of A."""
-    spaces = Namespaces(f'{os.getpid()}_down')
+    spaces = Namespaces(f'{os.getpid()}_down', ADDRESS_A, ADDRESS_B, PREFIX)
     procs = []
     try:
         failure = spaces.create(link_up=False)

@@ -12,7 +12,8 @@ Every node runs as its own process (``python -m hubo_<pkg>.node --ros-args -r __
 --params-file FILE``), supervised by :class:`hubo_bringup.supervisor.Supervisor`: output
 prefixed with the node name, restarts with backoff, SIGINT/SIGTERM forwarded, exit code 1 when a
 node failed for good (or the suite never became ready, or a motion was refused).
-DDS discovery is kept on this machine (``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``) always.
+DDS stays on loopback: every process runs on the suite's Fast DDS profile
+(:mod:`hubo_kinematics.dds`; ``--static-peers`` adds the named machines).
 """
 
 import argparse
@@ -23,6 +24,8 @@ from pathlib import Path
 import signal
 import sys
 import time
+
+from hubo_kinematics import dds
 
 from .schedule import Playlist
 from .suite import child_environment, default_params_file, module_available, MOTION_TOPIC, \
@@ -280,13 +283,9 @@ def run(args):
     bag = bag_path_for(args.record) if args.record else None
     if args.domain_id is not None:
         os.environ['ROS_DOMAIN_ID'] = str(args.domain_id)
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     peers = [a.strip() for a in args.static_peers.split(',') if a.strip()]
     env = child_environment(static_peers=peers)
-    if peers:
-        os.environ['ROS_STATIC_PEERS'] = ';'.join(peers)
-    else:
-        os.environ.pop('ROS_STATIC_PEERS', None)
+    dds.apply(peers)           # this process's own node (readiness, play_motion) too
     playlist = Playlist(motions, args.duration, args.once, args.speed) if motions else None
 
     restarted = []

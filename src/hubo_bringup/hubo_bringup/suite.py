@@ -142,20 +142,18 @@ def node_command(module, node_name, params_file, extra_ros_args=(), python=None)
 
 def child_environment(domain_id=None, base=None, static_peers=None):
     """
-    Environment for the children: LOCALHOST discovery always, the domain id when given.
+    Environment for the children: the suite's DDS settings, the domain id when given.
 
-    ``static_peers`` (addresses of the machines running the rest of a split suite) is the only
-    way beyond this machine: discovery then goes to 127.0.0.1 and those addresses, never
-    multicast (see docs/distributed.md).
+    DDS stays on loopback (:func:`hubo_kinematics.dds.environment`: the suite's profile, or the
+    stock LOCALHOST settings with ``HUBO_DDS=localhost``). ``static_peers`` (addresses of the
+    machines running the rest of a split suite) is the only way beyond this machine: discovery
+    then goes to 127.0.0.1 and those addresses, never multicast (see docs/distributed.md).
 
     The source tree of every suite package found on ``sys.path`` is kept on PYTHONPATH, so the
     children run the same code as this process.
     """
-    env = dict(os.environ if base is None else base)
-    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    env.pop('ROS_STATIC_PEERS', None)
-    if static_peers:
-        env['ROS_STATIC_PEERS'] = ';'.join(static_peers)
+    from hubo_kinematics import dds
+    env = dds.environment(os.environ if base is None else base, static_peers or ())
     if domain_id is not None:
         env['ROS_DOMAIN_ID'] = str(int(domain_id))
     env['PYTHONUNBUFFERED'] = '1'

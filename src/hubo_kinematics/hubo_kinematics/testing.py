@@ -1,8 +1,8 @@
 """
 Helpers for the suite's ROS integration tests: isolated DDS domains and node subprocesses.
 
-Every test run keeps DDS discovery on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) and
-uses its own ROS_DOMAIN_ID, so parallel test runs never see each other.
+Every test run keeps DDS on loopback (the suite's profile, :mod:`hubo_kinematics.dds`) and uses its
+own ROS_DOMAIN_ID, so parallel test runs never see each other.
 """
 
 import contextlib
@@ -16,22 +16,26 @@ import sys
 import threading
 import time
 
+from . import dds
+
 
 def isolate_ros_domain(domain_id):
     """
-    Set the environment of this process (and its children) to a private, local DDS domain.
+    Set the environment of this process (and its children) to a private DDS domain on loopback.
+
+    The suite's DDS settings (:func:`hubo_kinematics.dds.apply`: its loopback profile, or the
+    stock LOCALHOST settings with ``HUBO_DDS=localhost``) and the domain ``domain_id``.
 
     Call before ``rclpy.init``. An externally set ``HUBO_TEST_DOMAIN_OFFSET`` shifts every id, so
     two whole test runs on one machine can be kept apart too.
     """
     offset = int(os.environ.get('HUBO_TEST_DOMAIN_OFFSET', '0'))
     os.environ['ROS_DOMAIN_ID'] = str(int(domain_id) + offset)
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    os.environ.pop('ROS_STATIC_PEERS', None)
+    dds.apply()
     return int(os.environ['ROS_DOMAIN_ID'])
 
 
-DDS_ENVIRONMENT = ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE', 'ROS_STATIC_PEERS')
+DDS_ENVIRONMENT = ('ROS_DOMAIN_ID',) + dds.VARIABLES
 
 
 @contextlib.contextmanager
@@ -191,13 +195,13 @@ class EntryScriptRun:
 
     The one runner of the entry script for the bringup tests, the system tests and
     ``bench/_faults.py``. ``lines`` holds the output lines (text), ``times`` their
-    ``time.time()`` [s]. The environment is this process's with LOCALHOST discovery and
-    unbuffered output; the caller has isolated the domain (or passes ``--domain-id``).
+    ``time.time()`` [s]. The environment is this process's (or ``env``) with the suite's DDS
+    settings (:func:`hubo_kinematics.dds.environment`) and unbuffered output; the caller has
+    isolated the domain (or passes ``--domain-id``).
     """
 
     def __init__(self, *args, env=None):
-        env = dict(os.environ if env is None else env, PYTHONUNBUFFERED='1',
-                   ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+        env = dict(dds.environment(env), PYTHONUNBUFFERED='1')
         self.proc = subprocess.Popen([sys.executable, '-m', 'hubo_bringup.main', *args],
                                      stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      text=True, env=env)
