@@ -7,7 +7,10 @@ its end of the veth, so no packet can leave them. Namespace A runs the kinematic
 nodes, namespace B the trajectory node and a client (``test/netns_client.py``). Discovery is
 limited to the peer: ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` (Fast DDS: no multicast, unicast
 discovery to 127.0.0.1 only) plus ``ROS_STATIC_PEERS=<the other namespace's address>``; the
-SUBNET variant (multicast, confined to the veth) runs too. Checked: the client in B finds
+SUBNET variant (multicast, confined to the veth) runs too, and so does the suite's own DDS
+configuration (``profile``: host A through ``hubo-bringup --static-peers``, host B's processes
+with ``python -m hubo_kinematics.dds --static-peers``; under its ``SYSTEM_DEFAULT`` range rmw
+ignores ROS_STATIC_PEERS, so the peer goes into a derived profile). Checked: the client in B finds
 ``/hubo/solve_ik`` and ``/hubo/compute_fk`` served in A and gets a correct answer (FK of the IK
 answer equals the target); the dynamics node in A receives B's ``/joint_states`` and its
 ``/hubo/joint_torques`` reach the client in B (same stamps and positions as the samples); the
@@ -152,7 +155,9 @@ def test_services_and_torques_cross_the_link(domain, discovery_range, capsys):
         codes = {p.name: p.stop() for p in dict.fromkeys(procs)}
         assert all(code == 0 for code in codes.values()), (codes, logs)
         with capsys.disabled():
-            print(f'\nacross hosts ({discovery_range} + ROS_STATIC_PEERS): services found '
+            how = ('the suite\'s profile with the peer' if discovery_range == 'profile'
+                   else f'{discovery_range} + ROS_STATIC_PEERS')
+            print(f'\nacross hosts ({how}): services found '
                   f'after {result["solve_ik_found_s"]} s, first torque after '
                   f'{result["first_torque_s"]} s, IK/FK round trip error '
                   f'{result["fk_distance"]:.1e} m, {result["torques"]} torque messages in '

@@ -35,8 +35,9 @@ from .supervisor import ProcessSpec, RestartPolicy, Supervisor
 
 READY_TIMEOUT_S = 60.0
 # [s] The first motion waits at most this long, once the nodes are up, for the warm standbys
-# to join: every participant that joins stalls the others' sends for up to 0.33 s (Fast DDS's
-# shared-memory port health check, docs/benchmarks.md "Faults"), so they join before the walk.
+# to join, so that their start-up (CPU, discovery) falls before the walk. Under the stock
+# LOCALHOST settings (HUBO_DDS=localhost) every participant that joins also stalls the others'
+# sends for up to 0.37 s (Fast DDS's shared-memory port health check, docs/benchmarks.md).
 STANDBY_JOIN_WAIT_S = 20.0
 STANDBY_MODULE = 'hubo_bringup.standby'
 PLAY_RETRY_S = 2.0
