@@ -155,7 +155,7 @@ def test_services_and_torques_cross_the_link(domain, discovery_range, capsys):
         codes = {p.name: p.stop() for p in dict.fromkeys(procs)}
         assert all(code == 0 for code in codes.values()), (codes, logs)
         with capsys.disabled():
-            how = ('the suite\'s profile with the peer' if discovery_range == 'profile'
+            how = ("the suite's profile with the peer" if discovery_range == 'profile'
                    else f'{discovery_range} + ROS_STATIC_PEERS')
             print(f'\nacross hosts ({how}): services found '
                   f'after {result["solve_ik_found_s"]} s, first torque after '
