@@ -318,36 +318,62 @@ REFUSED_PLAYS = (('stand', 1e-9), ('stand', 1e-30), ('walk', 5e-324), ('dance', 
                  ('swing', -1.0), ('kick', math.nan))
 
 
-def _watch(suite, seconds):
-    """Return the largest /joint_states velocity [rad/s] seen in ``seconds``."""
+@contextlib.contextmanager
+def _joint_states(suite):
+    """Yield the list that a /joint_states subscription fills: (stamp [s], max |velocity|)."""
     from hubo_kinematics.ros_common import STREAM_QOS
     from sensor_msgs.msg import JointState
-    seen = [0.0]
+    samples = []
     sub = suite.node.create_subscription(
-        JointState, '/joint_states',
-        lambda msg: seen.append(max(abs(v) for v in msg.velocity)), STREAM_QOS)
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        suite.executor.spin_once(timeout_sec=0.05)
-    suite.node.destroy_subscription(sub)
-    return max(seen)
+        JointState, '/joint_states', lambda msg: samples.append((
+            msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9,
+            max(abs(v) for v in msg.velocity))), STREAM_QOS)
+    try:
+        yield samples
+    finally:
+        suite.node.destroy_subscription(sub)
+
+
+def _spin(suite):
+    suite.executor.spin_once(timeout_sec=0.05)
+
+
+def _watch(suite, samples, seconds):
+    """
+    Return the largest /joint_states velocity [rad/s] over the next ``seconds`` of samples.
+
+    The window is in sample time (stamps from now on, on the node's clock: system time), on a
+    subscription (``samples`` of :func:`_joint_states`) that has received samples already, so
+    it is the whole window whatever the delivery delay.
+    """
+    from hubo_kinematics.testing import wait_for
+    samples.clear()
+    t0 = time.time()
+    assert wait_for(lambda: samples and samples[-1][0] >= t0 + seconds, 30.0,
+                    spin=lambda: _spin(suite)), f'no /joint_states stamped {seconds} s from now'
+    return max([v for t, v in samples if t0 <= t <= t0 + seconds], default=0.0)
 
 
 def test_refused_play_motion_changes_nothing(suite):
     """A looping swing keeps moving after refused requests (tiny speeds among them)."""
     from hubo_interfaces.srv import PlayMotion
-    response, _ = suite.call('/hubo/play_motion',
-                             PlayMotion.Request(motion='swing', loop=True, speed=1.0))
-    assert response.success, response.message
-    assert _watch(suite, 1.2) > 0.05          # swinging (1.5 s strokes, 0.5 s hold)
-    frozen = []
-    for motion, speed in REFUSED_PLAYS:
+    from hubo_kinematics.testing import wait_for
+    with _joint_states(suite) as samples:
         response, _ = suite.call('/hubo/play_motion',
-                                 PlayMotion.Request(motion=motion, speed=speed))
-        assert not response.success, (motion, speed, response.message)
-        speed_seen = _watch(suite, 1.2)   # a 1.2 s window of the looping swing always moves
-        if speed_seen <= 0.05:
-            frozen.append((motion, speed, response.message[:80], speed_seen))
+                                 PlayMotion.Request(motion='swing', loop=True, speed=1.0))
+        assert response.success, response.message
+        # Samples come in: the subscription has matched the node's publisher.
+        assert wait_for(lambda: samples, STARTUP_TIMEOUT_S, spin=lambda: _spin(suite))
+        assert _watch(suite, samples, 1.2) > 0.05    # swinging (1.5 s strokes, 0.5 s hold)
+        frozen = []
+        for motion, speed in REFUSED_PLAYS:
+            response, _ = suite.call('/hubo/play_motion',
+                                     PlayMotion.Request(motion=motion, speed=speed))
+            assert not response.success, (motion, speed, response.message)
+            # A 1.2 s window of the looping swing always moves.
+            speed_seen = _watch(suite, samples, 1.2)
+            if speed_seen <= 0.05:
+                frozen.append((motion, speed, response.message[:80], speed_seen))
     assert not frozen, frozen
 
 
@@ -375,17 +401,21 @@ def test_nodes_exit_cleanly_on_sigterm(suite):
 def test_tiny_speed_answered_quickly(suite):
     """Run last, on a fresh trajectory node (a stall would spoil other tests): swing, then 1e-4."""
     from hubo_interfaces.srv import PlayMotion
+    from hubo_kinematics.testing import wait_for
     old = suite.procs.get('hubo_trajectory.node')
     if old is not None and old.poll() is None:            # this test run alone: one server
         stop(old, STOP_TIMEOUT_S)
     with contextlib.ExitStack() as stack:
         proc = start(stack, 'hubo_trajectory.node')
         suite.procs = {'hubo_trajectory.node': proc}
+        samples = stack.enter_context(_joint_states(suite))
         assert suite.clients['/hubo/play_motion'].wait_for_service(timeout_sec=STARTUP_TIMEOUT_S)
         response, _ = suite.call('/hubo/play_motion',
                                  PlayMotion.Request(motion='swing', loop=True, speed=1.0))
         assert response.success, response.message
-        time.sleep(0.5)                                   # moving: the blend is not trivial
+        # Moving (the blend is not trivial): a sample of the swing with some speed came.
+        assert wait_for(lambda: samples and samples[-1][1] > 0.05, STARTUP_TIMEOUT_S,
+                        spin=lambda: _spin(suite)), samples[-5:]
         response, elapsed = suite.call('/hubo/play_motion',
                                        PlayMotion.Request(motion='stand', speed=1e-4),
                                        timeout=CALL_TIMEOUT_S)

@@ -13,7 +13,7 @@ import re
 import signal
 import time
 
-from hubo_kinematics.testing import EntryScriptRun as Run
+from hubo_kinematics.testing import EntryScriptRun as Run, wait_for
 import psutil
 import pytest
 from suite_run import domain, missing_nodes
@@ -23,27 +23,30 @@ pytestmark = pytest.mark.skipif(bool(MISSING), reason=f'node modules missing: {M
 
 
 def test_sigkill_a_node_then_sigint_the_suite(tmp_path):
-    from hubo_bringup.bag import bag_summary, read_messages
+    from hubo_bringup.bag import bag_summary, flushed_log_times, read_messages
     bag = tmp_path / 'bag'
     run = Run('--record', str(bag), '--domain-id', str(domain(18)))
     try:
         assert run.wait_line('playing walk:', 60.0), run.text
-        time.sleep(1.0)
+        # Torques recorded before the kill (checked below): wait until the bag on disk has them.
+        assert wait_for(lambda: len(flushed_log_times(bag, '/hubo/joint_torques')) > 20, 30.0,
+                        period=0.25), run.text
         victim = run.child('hubo_dynamics')
         assert victim is not None, run.text
-        n_logs = run.text.count('[hubo_dynamics] [INFO]')
         t_kill = time.time()
         victim.send_signal(signal.SIGKILL)
         assert run.wait_line(f'hubo_dynamics (pid {victim.pid}) killed by SIGKILL', 10.0)
-        assert run.wait_line('restarting hubo_dynamics (restart 1)', 10.0), run.text
+        t_restart = run.wait_for(re.escape('restarting hubo_dynamics (restart 1)'), 10.0)
+        assert t_restart is not None, run.text
         new = run.child('hubo_dynamics', not_pid=victim.pid)
         assert new is not None and new.pid != victim.pid
-        # The new node is up when it logs the latched plan it received; then let it work.
-        deadline = time.monotonic() + 30.0
-        while time.monotonic() < deadline and run.text.count('[hubo_dynamics] [INFO]') <= n_logs:
-            time.sleep(0.1)
-        assert run.text.count('[hubo_dynamics] [INFO]') > n_logs, run.text
-        time.sleep(3.0)
+        # The new node is up when it logs the latched plan it received: a line after the
+        # restart line (the killed node's output was all printed before "killed by").
+        assert run.wait_for(r'\[hubo_dynamics\] \[INFO\].*torques out', 30.0,
+                            after=t_restart) is not None, run.text
+        # Then let it work: wait until the bag on disk has the torques checked below.
+        assert wait_for(lambda: sum(1 for t in flushed_log_times(bag, '/hubo/joint_torques')
+                                    if t > t_kill + 1.0) > 100, 30.0, period=0.25), run.text
         children = psutil.Process(run.proc.pid).children(recursive=True)
         assert len(children) >= 5
         t_int = time.monotonic()

@@ -254,6 +254,23 @@ def salvage_messages(mcap_file):
     return channels, messages
 
 
+def flushed_log_times(bag, topic):
+    """
+    Log times [s] of ``topic`` in the part of a bag being recorded that reached the disk so far.
+
+    ``bag``: the bag directory; its first MCAP file is read as :func:`salvage_messages` reads
+    an unclosed one. Empty while the file or its header does not exist yet. Lets a test wait
+    for recorded data (an event) instead of for a fixed time.
+    """
+    files = sorted(Path(bag).glob('*.mcap'))
+    try:
+        channels, messages = salvage_messages(files[0]) if files else ({}, [])
+    except (OSError, ValueError):   # not created yet, or its header not written yet
+        return []
+    ids = {cid for cid, (name, _, _) in channels.items() if name == topic}
+    return [t * 1e-9 for cid, t, _ in messages if cid in ids]
+
+
 def recover_bag(src, dst):
     """
     Write a proper bag ``dst`` from the flushed part of an unclosed bag directory ``src``.

@@ -193,9 +193,11 @@ class Supervisor:
 
     def _pump(self, pid, stream):
         for line in iter(stream.readline, ''):
+            # Said before it counts as ready: whatever the main thread does once a standby is
+            # ready (the first motion) comes after the "standby waiting" line.
+            self.say(line.rstrip('\n'), self._labels.get(pid, '?'))
             if line.startswith(STANDBY_READY):
                 self._ready_pids.add(pid)
-            self.say(line.rstrip('\n'), self._labels.get(pid, '?'))
         stream.close()
 
     # ---- life cycle ---------------------------------------------------------------------

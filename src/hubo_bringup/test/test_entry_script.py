@@ -7,11 +7,11 @@ import subprocess
 import sys
 import time
 
-from hubo_bringup.bag import bag_summary, read_messages
+from hubo_bringup.bag import bag_summary, flushed_log_times, read_messages
 from hubo_bringup.main import bag_path_for, build_parser, build_specs, main, standby_spec
 from hubo_bringup.single_process import node_factory
 from hubo_bringup.suite import NODES
-from hubo_kinematics.testing import EntryScriptRun
+from hubo_kinematics.testing import EntryScriptRun, wait_for
 import psutil
 import pytest
 
@@ -69,13 +69,14 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
                                     r'\(pid (\d+)\)', run.text).group(1))
         new = run.child('hubo_trajectory', 10.0, not_pid=victim.pid)
         assert new is not None and new.pid == standby_pid, run.text
-        assert run.wait_line('playing walk again', 10.0), run.text
+        t_again = run.wait_for(re.escape('playing walk again'), 10.0)
+        assert t_again is not None, run.text
         # The motion is requested again once the new trajectory node is up.
-        deadline = time.monotonic() + 30.0
-        while time.monotonic() < deadline and run.text.count('playing walk:') < 2:
-            time.sleep(0.1)
+        assert run.wait_for('playing walk:', 30.0, after=t_again) is not None, run.text
         assert run.text.count('playing walk:') == 2, run.text
-        time.sleep(1.0)
+        # The stream came back (checked below): wait until the bag on disk holds it.
+        assert wait_for(lambda: sum(1 for t in flushed_log_times(bag, '/joint_states')
+                                    if t > t_kill + 0.5) > 50, 30.0, period=0.25), run.text
         children = psutil.Process(run.proc.pid).children(recursive=True)
         t_int = time.monotonic()
         run.proc.send_signal(signal.SIGINT)
@@ -98,15 +99,19 @@ def test_no_standby_restarts_cold():
     try:
         assert run.wait_line('ready in', 40.0), run.text
         assert 'standby' not in run.text
+        # "ready" means the node is in the ROS graph, which it joins before it logs its "up"
+        # line: the first process must have printed that line before it is killed.
+        assert run.wait_line('standin dynamics up', 20.0), run.text
         victim = run.child('hubo_dynamics')
+        assert victim is not None, run.text
         victim.send_signal(signal.SIGKILL)
-        assert run.wait_line('restarting hubo_dynamics (restart 1)', 10.0), run.text
+        t_restart = run.wait_for(re.escape('restarting hubo_dynamics (restart 1)'), 10.0)
+        assert t_restart is not None, run.text
         new = run.child('hubo_dynamics', 10.0, not_pid=victim.pid)
         assert new is not None and new.cmdline()[1:3] == ['-m', 'standin_node']
         assert 'warm standby' not in run.text
-        deadline = time.monotonic() + 20.0     # the new process up before the SIGINT
-        while time.monotonic() < deadline and run.text.count('standin dynamics up') < 2:
-            time.sleep(0.05)
+        # The new process up before the SIGINT: its own "up" line, after the restart line.
+        assert run.wait_for('standin dynamics up', 20.0, after=t_restart) is not None, run.text
         assert run.text.count('standin dynamics up') == 2, run.text
         run.proc.send_signal(signal.SIGINT)
         assert run.wait(timeout=20.0) == 0, run.text

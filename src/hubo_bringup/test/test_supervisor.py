@@ -2,6 +2,7 @@
 
 import io
 from pathlib import Path
+import re
 import signal
 import subprocess
 import sys
@@ -15,11 +16,12 @@ import pytest
 PY = sys.executable
 TEST_ROOT = Path(__file__).resolve().parents[1]
 CRASH = [PY, '-c', 'import sys, time; print("up", flush=True); time.sleep({t}); sys.exit(3)']
-# A child that reports the signal it got and exits 0 (like a node's clean shutdown).
+# A child that reports the signal it got (and when: time.monotonic(), the same clock in every
+# process) and exits 0 (like a node's clean shutdown).
 TRAP = textwrap.dedent("""
     import signal, sys, time
     def bye(signum, frame):
-        print('got', signal.Signals(signum).name, flush=True)
+        print('got', signal.Signals(signum).name, time.monotonic(), flush=True)
         sys.exit(0)
     signal.signal(signal.SIGINT, bye)
     signal.signal(signal.SIGTERM, bye)
@@ -35,6 +37,16 @@ STUBBORN = textwrap.dedent("""
     print('ready', flush=True)
     while True:
         time.sleep(0.01)
+""")
+
+
+# A child that exits with code 3 once the file named by its argument exists (the test's cue).
+GATED_EXIT = textwrap.dedent("""
+    import os, sys, time
+    print('up', flush=True)
+    while not os.path.exists(sys.argv[1]):
+        time.sleep(0.01)
+    sys.exit(3)
 """)
 
 
@@ -89,20 +101,35 @@ def test_stable_run_resets_failure_count():
     out = io.StringIO()
     policy = RestartPolicy(max_restarts=1, backoff_initial=0.05, stable_after=0.2)
     sup = Supervisor([crash_spec(after=0.3)], policy, out=out)
-    assert sup.run(timeout=2.5) == 0
     child = sup.children['crasher']
+    sup.start()
+    try:
+        # Two restarts: with max_restarts=1 only the reset after each stable run allows them.
+        assert poll_until(sup, lambda: child.restarts >= 2 or sup.stop_requested, 30.0), \
+            out.getvalue()
+    finally:
+        sup.shutdown()
+    assert sup.exit_code() == 0, out.getvalue()
     assert child.restarts >= 2, out.getvalue()
     assert not child.failed and child.failures == 1
 
 
-def test_no_restart_spec_fails_at_once_and_stops_the_others():
+def test_no_restart_spec_fails_at_once_and_stops_the_others(tmp_path):
     out = io.StringIO()
-    # 'once' exits after 2 s, when 'other' surely has its signal handlers installed.
-    specs = [ProcessSpec('once', crash_spec(after=2.0).cmd, restart=False),
+    gate = tmp_path / 'exit_now'
+    # 'once' exits when told, after 'other' has reported its signal handlers installed.
+    specs = [ProcessSpec('once', [PY, '-c', GATED_EXIT, str(gate)], restart=False),
              ProcessSpec('other', [PY, '-c', TRAP])]
     sup = Supervisor(specs, RestartPolicy(backoff_initial=0.05), out=out)
-    t0 = time.monotonic()
-    assert sup.run(timeout=20.0) == 1
+    sup.start()
+    try:
+        assert poll_until(sup, lambda: '[other] ready' in out.getvalue()), out.getvalue()
+        gate.touch()
+        t0 = time.monotonic()
+        assert poll_until(sup, lambda: sup.stop_requested, 10.0), out.getvalue()
+    finally:
+        sup.shutdown()
+    assert sup.exit_code() == 1
     assert time.monotonic() - t0 < 10.0
     assert sup.children['once'].restarts == 0
     assert '[other] got SIGINT' in out.getvalue()
@@ -154,8 +181,12 @@ def test_stages_stop_in_order():
         sup.request_stop()
     finally:
         sup.shutdown()
-    text = out.getvalue()
-    assert text.index('[early] got SIGINT') < text.index('[late] got SIGINT')
+    # Compare when each child got the signal (its own clock), not the order of the output
+    # lines: the two lines come through two reader threads.
+    got = {name: float(t) for name, t in re.findall(r'\[(\w+)\] got SIGINT (\S+)',
+                                                    out.getvalue())}
+    assert set(got) == {'early', 'late'}, out.getvalue()
+    assert got['early'] < got['late']
 
 
 def test_killed_child_is_restarted_with_a_message():

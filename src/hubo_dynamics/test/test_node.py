@@ -1,7 +1,5 @@
 """hubo_dynamics node: a real process fed a plan and a /joint_states stream over DDS."""
 
-import time
-
 from builtin_interfaces.msg import Duration, Time
 from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.node import DynamicsNode
@@ -18,6 +16,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 T_SEG = 0.5
 STEP = 0.05
 TORQUE_TOL = 1e-6  # N m: the plan match stops at 1 ns of plan time
+WARM_UP_T = -5.0   # [s] plan time of the warm-up samples: over max_gap (0.5 s) before the test's
 
 
 @pytest.fixture
@@ -42,6 +41,10 @@ def _motion():
 
 def _stamp(t):
     return Time(sec=int(t), nanosec=int(round((t - int(t)) * 1e9)))
+
+
+def _t(msg):
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
 
 
 def _joint_state(names, t, q, qd, order=None):
@@ -74,6 +77,16 @@ def test_node_end_to_end(ros):
                         and plan_pub.get_subscription_count() > 0, 20.0, spin=spin), \
             'node did not subscribe'
         base = 1000.0  # stamp of plan time 0
+        # Those counts are this side's view of the matches. Warm-up samples, long before the
+        # test's (the node's differentiator restarts after the gap), until one comes back as
+        # torques: then /joint_states and /hubo/joint_torques are matched at both ends.
+        n_warm = 0
+        while not torques and n_warm < 100:
+            js_pub.publish(_joint_state(names, base + WARM_UP_T + 0.01 * n_warm, plan_q[0],
+                                        np.zeros(12)))
+            n_warm += 1
+            wait_for(lambda: torques, 0.2, spin=spin)
+        assert torques, 'no torques for the warm-up samples'
         plan = JointTrajectory(joint_names=list(names))
         plan.header.stamp = _stamp(base)
         plan.points = [JointTrajectoryPoint(positions=q.tolist(), velocities=v.tolist(),
@@ -113,16 +126,17 @@ def test_node_end_to_end(ros):
             qd = np.full(12, 0.2 * (t - duration))
             js_pub.publish(_joint_state(names, base + t, q, qd))
             sent.append((base + t, q, qd, None, False))
-        assert wait_for(lambda: len(torques) >= len(sent), 15.0, spin=spin), \
-            f'received {len(torques)} of {len(sent)} torque messages'
-        time.sleep(0.3)
-        for _ in range(5):
-            spin()
+        # The torques of the last sample: all earlier ones have come (one publisher, reliable,
+        # in order), the torques of any bad message too.
+        t_last = sent[-1][0]
+        assert wait_for(lambda: torques and abs(_t(torques[-1]) - t_last) < 1e-9, 15.0,
+                        spin=spin), f'received {len(torques)} of {len(sent)} torques'
         assert proc.poll() is None, 'node died'
 
-    assert len(torques) == len(sent), 'bad messages must be skipped'
+    tested = [m for m in torques if _t(m) > base + WARM_UP_T / 2]   # the warm-up's left out
+    assert len(tested) == len(sent), 'bad messages must be skipped'
     diff = FilteredDifferentiator(12, 0.01)
-    for msg, (t, q, qd, qdd, on_plan) in zip(torques, sent):
+    for msg, (t, q, qd, qdd, on_plan) in zip(tested, sent):
         assert msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9 == pytest.approx(t, abs=1e-9)
         assert list(msg.name) == list(names)
         _, qdd_fd, _ = diff.update(t, q, qd)

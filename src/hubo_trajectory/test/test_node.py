@@ -46,6 +46,9 @@ def ros():
             while time.monotonic() < end:
                 executor.spin_once(timeout_sec=0.01)
 
+        def wait(predicate, timeout=20.0):
+            return wait_for(predicate, timeout, spin=lambda: executor.spin_once(timeout_sec=0.01))
+
         def play(motion, loop=False, speed=1.0):
             assert proc.poll() is None, 'node died'
             return play_motion(node, motion, loop, speed, timeout=20.0, executor=executor)
@@ -59,7 +62,7 @@ def ros():
         try:
             assert wait_for(lambda: states and plans, 30.0,
                             spin=lambda: executor.spin_once(timeout_sec=0.05)), 'no node'
-            yield {'spin': spin, 'play': play, 'states': states, 'plans': plans,
+            yield {'spin': spin, 'wait': wait, 'play': play, 'states': states, 'plans': plans,
                    'set_param': set_param}
         finally:
             executor.remove_node(node)
@@ -94,7 +97,13 @@ def test_plays_every_motion_smoothly_and_matches_the_plan(ros):
         assert response.success, response.message
         assert response.duration > 0.0
         ros['spin'](0.8)  # switch mid-motion: the next one blends from position and velocity
-    ros['spin'](0.3)
+
+    def last_plan_played():  # its plan and the samples up to its end have come
+        if len(ros['plans']) < n_plans + 4 or not ros['states']:
+            return False
+        t0, tf, _ = plan_arrays(ros['plans'][n_plans + 3])
+        return stamp(ros['states'][-1]) >= t0 + tf[-1]
+    assert ros['wait'](last_plan_played), (len(ros['plans']) - n_plans, 'plans')
     states = ros['states'][first:]
     assert all(list(m.name) == NAMES for m in states)
     assert all(len(m.position) == 12 and len(m.velocity) == 12 for m in states)
@@ -125,9 +134,10 @@ def test_loop_republishes_the_body_each_pass(ros):
     n_plans = len(ros['plans'])
     response = ros['play']('walk', True, 4.0)
     assert response.success, response.message
-    ros['spin'](2.2)
+    # The plan and two bodies (passes start 1.0 s and 1.75 s after it): one period to check.
+    assert ros['wait'](lambda: len(ros['plans']) >= n_plans + 3), ros['plans'][n_plans:]
     plans = ros['plans'][n_plans:]
-    assert len(plans) >= 2
+    assert len(plans) >= 3
     first_body = plans[1]
     body_period = duration_to_seconds(first_body.points[-1].time_from_start)
     assert body_period == pytest.approx(6 * 0.5 / 4.0, abs=1e-6)
@@ -157,8 +167,8 @@ def test_parameters_are_validated_and_unreachable_kick_refused(ros):
     response = ros['play']('kick')
     assert not response.success and 'unreachable' in response.message
     n = len(ros['states'])
-    ros['spin'](0.3)
-    assert len(ros['states']) > n, 'still publishing after a refused request'
+    assert ros['wait'](lambda: len(ros['states']) > n, 10.0), \
+        'still publishing after a refused request'
 
 
 def test_hubo_cli_play_subcommand(ros):

@@ -19,6 +19,7 @@ from rclpy.parameter_client import AsyncParameterClient
 from sensor_msgs.msg import JointState
 
 NOISE = 1e-6     # [rad] values this small count as zero (a decayed loop sits at ~1e-20)
+RATE = 100.0     # [Hz] the node's default publish rate: samples are stamped 1 / RATE apart
 
 
 class Probe:
@@ -40,12 +41,22 @@ class Probe:
     def spin(self, seconds=0.05):
         self.executor.spin_once(timeout_sec=seconds)
 
-    def record(self, seconds):
+    def record(self, seconds, timeout=30.0):
+        """Record the next ``seconds`` of samples (counted: RATE per second) of both topics."""
+        n = int(round(seconds * RATE))
         for buf in self.samples.values():
             buf.clear()
-        wait_for(lambda: False, seconds, spin=self.spin)
-        return {k: (np.array([m.position for m in v]), [tuple(m.name) for m in v])
+        assert wait_for(lambda: all(len(b) >= n for b in self.samples.values()), timeout,
+                        spin=self.spin), {k: len(v) for k, v in self.samples.items()}
+        return {k: (np.array([m.position for m in v[:n]]), [tuple(m.name) for m in v[:n]],
+                    np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9
+                              for m in v[:n]]))
                 for k, v in self.samples.items()}
+
+    def settled(self, n=10):
+        """Tell whether the last ``n`` state samples are all within NOISE of zero."""
+        last = self.samples['state'][-n:]
+        return len(last) == n and all(np.max(np.abs(m.position)) < NOISE for m in last)
 
     def call(self, future, timeout=10.0):
         assert wait_for(future.done, timeout, spin=self.spin), 'no answer'
@@ -76,8 +87,8 @@ def probe():
             p = Probe()
             try:
                 ready = wait_for(lambda: p.client.service_is_ready() and len(
-                    p.samples['state']) > 5 and p.params.services_are_ready(), 20.0,
-                    spin=p.spin)
+                    p.samples['state']) > 5 and p.params.services_are_ready()
+                    and p.pub.get_subscription_count() > 0, 20.0, spin=p.spin)
                 assert ready, 'node did not come up'
                 yield p
             finally:
@@ -91,10 +102,10 @@ def probe():
 def test_control_on_disturbance_decays_without_oscillation(probe):
     assert probe.inject('', 'angle', 0.05).success
     rec = probe.record(1.5)
-    closed, names = rec['state']
-    opened, _ = rec['open_loop']
+    closed, names, stamps = rec['state']
+    opened, _, _ = rec['open_loop']
     assert names[0] == ('l_hip_roll', 'l_hip_pitch')
-    assert len(closed) > 100                    # 100 Hz default publish rate
+    assert np.allclose(np.diff(stamps), 1.0 / RATE, atol=1e-6)   # 100 Hz default publish rate
     assert np.max(np.abs(closed)) == pytest.approx(0.05, rel=0.3)
     assert sign_changes(closed) == [0, 0]
     tail = np.abs(closed[len(closed) // 2:])    # decayed after 0.75 s (t_s = 0.195 s)
@@ -128,12 +139,12 @@ def test_control_off_keeps_oscillating(probe):
     try:
         assert probe.inject('roll', 'angle', 0.05).success
         rec = probe.record(1.5)
-        closed, _ = rec['state']
+        closed, _, _ = rec['state']
         assert sign_changes(closed)[0] >= 6
         assert np.max(np.abs(closed[-30:, 0])) > 0.03
     finally:
         assert probe.set_param('control_enabled', True).successful
-    wait_for(lambda: False, 1.0, spin=probe.spin)          # let it decay again
+    assert wait_for(probe.settled, 10.0, spin=probe.spin), 'did not decay again'
 
 
 def test_reference_and_swing_leg_follow_joint_states(probe):
@@ -145,14 +156,14 @@ def test_reference_and_swing_leg_follow_joint_states(probe):
         probe.pub.publish(JointState(name=names, position=q.tolist()))
         wait_for(lambda: False, 0.01, spin=probe.spin)
     rec = probe.record(1.0)
-    closed, got = rec['state']
+    closed, got, _ = rec['state']
     assert got[-1] == ('r_hip_roll', 'r_hip_pitch')
     np.testing.assert_allclose(closed[-1], [0.1, -0.15], atol=1e-6)   # zero static error
-    opened, _ = rec['open_loop']
+    opened, _, _ = rec['open_loop']
     assert abs(np.mean(opened[:, 0]) - 0.1 * 469.4 / 496.4) < 0.02    # DC gain 0.9456
     assert probe.set_param('swing_leg', 'left').successful        # fixed: the left leg at rest
     try:
-        closed, got = probe.record(0.5)['state']
+        closed, got, _ = probe.record(0.5)['state']
         assert got[-1] == ('l_hip_roll', 'l_hip_pitch')
         np.testing.assert_allclose(closed[-1], [0.0, 0.0], atol=1e-12)
     finally:
