@@ -13,6 +13,7 @@ logged (once per kind, then at most every 5 s) and skipped.
 
 import collections
 import enum
+import struct
 import time
 
 from hubo_dynamics.differentiation import FilteredDifferentiator
@@ -24,10 +25,12 @@ from hubo_kinematics.ros_common import (duration_to_seconds, PLAN_QOS, run_node,
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 LOG_PERIOD_S = 5.0
+_STAMP = slice(4, 12)   # header.stamp (int32 sec, uint32 nanosec) in a serialized message
 _MASS_TEXT = '6 link masses [kg] >= 0, DH order (default: the model file estimates), '
 
 
@@ -51,7 +54,8 @@ class DynamicsNode(Node):
         self._rejected = collections.Counter()
         self._last_log = {}
         self._order_cache = (None, None)
-        self._plan = self._plan_msg = None
+        self._plan = self._plan_raw = None
+        self._plan_cache = None      # (plan bytes after the stamp, Plan, torque plan bytes)
         legs = self._model.legs
         for name, value, text, extra in (
                 ('gravity', self._model.gravity, 'gravity [m/s^2], base acceleration +g along z0',
@@ -75,7 +79,10 @@ class DynamicsNode(Node):
         self._torque_pub = self.create_publisher(JointState, '/hubo/joint_torques', STREAM_QOS)
         self._plan_pub = self.create_publisher(JointTrajectory, '/hubo/trajectory_torques',
                                                PLAN_QOS)
-        self.create_subscription(JointTrajectory, '/hubo/trajectory', self._on_plan, PLAN_QOS)
+        # Raw: a looping motion republishes the same plan at every pass, restamped; such a
+        # plan is recognised by its bytes, and its torques are not computed again.
+        self.create_subscription(JointTrajectory, '/hubo/trajectory', self._on_plan, PLAN_QOS,
+                                 raw=True)
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, STREAM_QOS)
 
     @staticmethod
@@ -103,8 +110,9 @@ class DynamicsNode(Node):
         self._source = AccelerationSource(p['acceleration_source'])
         self._diff = FilteredDifferentiator(len(self._names), p['filter_time_constant'])
         self._tolerances = (p['plan_position_tolerance'], p['plan_velocity_tolerance'])
-        if self._plan_msg is not None:
-            self._on_plan(self._plan_msg)
+        self._plan_cache = None
+        if self._plan_raw is not None:
+            self._on_plan(self._plan_raw)
 
     def _reject(self, kind):
         self._rejected[kind] += 1
@@ -157,7 +165,28 @@ class DynamicsNode(Node):
         out.effort = self._torques(q, qd_used, qdd).tolist()
         self._torque_pub.publish(out)
 
-    def _on_plan(self, msg):
+    def _on_plan(self, raw):
+        """
+        Take a plan (serialized JointTrajectory): match samples to it, publish its torques.
+
+        hubo_trajectory republishes the plan of a looping motion at each pass as the same bytes
+        with a new header stamp (CDR bytes 4..12). Such a plan restamps the last Plan, and its
+        torque plan, restamped the same way, is published again: microseconds instead of the
+        40-50 ms of converting, computing and serializing some 600 points, which delayed the
+        torque stream by as much at every pass. Any other plan (serialized anew, equal plans
+        can differ in their CDR padding bytes) is computed.
+        """
+        head, stamp_bytes, body = raw[:_STAMP.start], raw[_STAMP], raw[_STAMP.stop:]
+        sec, nanosec = struct.unpack('<iI' if raw[1] & 1 else '>iI', stamp_bytes)  # CDR LE/BE
+        stamp = sec + nanosec * 1e-9
+        self._plan_raw = raw
+        if self._plan_cache is not None and self._plan_cache[0] == (head, body):
+            _, plan, torque_raw = self._plan_cache
+            self._plan = plan.restamped(stamp if stamp > 0.0 else None)
+            self._plan_pub.publish(torque_raw[:_STAMP.start] + stamp_bytes
+                                   + torque_raw[_STAMP.stop:])
+            return
+        msg = deserialize_message(raw, JointTrajectory)
         order = self._order(msg.joint_names)
         if isinstance(order, str):
             return self._reject(f'plan: {order}')
@@ -165,12 +194,11 @@ class DynamicsNode(Node):
             fields = [np.array([getattr(pt, f) for pt in msg.points], dtype=float)
                       for f in ('positions', 'velocities', 'accelerations')]
             times = [duration_to_seconds(pt.time_from_start) for pt in msg.points]
-            stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
             plan = Plan(times, *(x[:, order] for x in fields), *self._tolerances,
                         start_stamp=stamp if stamp > 0.0 else None)
         except (ValueError, IndexError, PlanError) as exc:
             return self._reject(f'plan: {exc.__class__.__name__} (lengths, NaN or times)')
-        self._plan, self._plan_msg = plan, msg
+        self._plan = plan
         tau = rnea_robot(self._model, plan.positions, plan.velocities, plan.accelerations,
                          gravity=self._gravity, legs=self._legs)
         out = JointTrajectory(header=msg.header, joint_names=list(self._names))
@@ -179,7 +207,11 @@ class DynamicsNode(Node):
                                            time_from_start=pt.time_from_start)
                       for p, v, a, e, pt in zip(plan.positions, plan.velocities,
                                                 plan.accelerations, tau, msg.points)]
-        self._plan_pub.publish(out)
+        torque_raw = serialize_message(out)
+        # The fast path copies the stamp bytes: only when both messages have one byte order.
+        self._plan_cache = ((head, body) if torque_raw[:2] == head[:2] else None, plan,
+                            torque_raw)
+        self._plan_pub.publish(torque_raw)
         self.get_logger().info(f'plan of {len(times)} points, {plan.duration:.3f} s: torques out')
 
 

@@ -22,6 +22,7 @@ Elsewhere a sample at a point with a jump of acceleration gets that point's (one
 """
 
 import bisect
+import copy
 
 import numpy as np
 
@@ -106,6 +107,23 @@ class Plan:
         self._grid = np.append(grid, self.times[-1])
         q, qd, _ = self.state(self._grid)
         self._table = np.hstack([q / self.position_tolerance, qd / self.velocity_tolerance])
+
+    def restamped(self, start_stamp):
+        """
+        Return the same plan with plan time 0 at ``start_stamp`` [s] (no recomputation).
+
+        A looping motion republishes its plan at every pass with the pass's start stamp.
+
+        >>> plan = Plan([0.0, 2.0], [[0.0], [3.0]], [[0.0], [3.0]], [[1.5], [1.5]],
+        ...             start_stamp=5.0)
+        >>> later = plan.restamped(7.0)
+        >>> later.start_stamp, plan.start_stamp, later.match([0.75], [1.5], 8.0)[0]
+        (7.0, 5.0, 1.0)
+        """
+        other = copy.copy(self)
+        other.start_stamp = None if start_stamp is None else float(start_stamp)
+        other._last = None
+        return other
 
     @property
     def duration(self):

@@ -1,5 +1,7 @@
 """hubo_dynamics node: a real process fed a plan and a /joint_states stream over DDS."""
 
+import struct
+
 from builtin_interfaces.msg import Duration, Time
 from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.node import DynamicsNode
@@ -10,6 +12,7 @@ from hubo_kinematics.testing import client_node, node_process, wait_for
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -177,16 +180,65 @@ def test_bad_plans_are_counted_and_skipped(ros):
                 accelerations=[0.0] * 12 if accelerations else [],
                 time_from_start=seconds_to_duration(t, Duration)) for t in times]
             return msg
-        dyn._on_plan(plan([0.0, 1.0]))
+        dyn._on_plan(serialize_message(plan([0.0, 1.0])))
         good = dyn._plan
         assert good is not None and good.duration == 1.0
         bad = [plan([0.0, 1.0], joint_names=names[:-1] + ['tail_wag']),
                plan([0.0, 1.0], accelerations=False), plan([0.0, 1.0], value=float('nan')),
                plan([0.0, 0.0]), plan([])]
         for msg in bad:
-            dyn._on_plan(msg)
+            dyn._on_plan(serialize_message(msg))
         assert dyn._plan is good
         assert sum(dyn._rejected.values()) == len(bad)
         assert all(kind.startswith('plan: ') for kind in dyn._rejected)
+    finally:
+        dyn.destroy_node()
+
+
+def test_a_republished_plan_is_restamped_not_recomputed(ros, monkeypatch):
+    import hubo_dynamics.node as dynamics_node
+    computed = []
+    real_rnea = dynamics_node.rnea_robot
+    monkeypatch.setattr(dynamics_node, 'rnea_robot',
+                        lambda *a, **k: computed.append(1) or real_rnea(*a, **k))
+    dyn = DynamicsNode()
+    try:
+        published = []
+        monkeypatch.setattr(dyn._plan_pub, 'publish', published.append)
+        model = load_model()
+        state, duration = _motion()
+        times = np.arange(0.0, duration + STEP / 2, STEP)
+        q, qd, qdd = (np.array(x) for x in zip(*(state(t) for t in times)))
+
+        def plan(stamp, offset=0.0):
+            msg = JointTrajectory(joint_names=list(model.joint_names))
+            msg.header.stamp = _stamp(stamp)
+            msg.points = [JointTrajectoryPoint(
+                positions=(p + offset).tolist(), velocities=v.tolist(), accelerations=a.tolist(),
+                time_from_start=seconds_to_duration(t, Duration))
+                for p, v, a, t in zip(q, qd, qdd, times)]
+            return serialize_message(msg)
+
+        def restamped(raw, stamp):   # as hubo_trajectory republishes a looping plan
+            return raw[:4] + struct.pack('<iI', int(stamp), round(stamp % 1 * 1e9)) + raw[12:]
+        first = plan(1000.0)
+        for raw in (first, restamped(first, 1003.5), restamped(first, 1007.0)):   # a loop
+            dyn._on_plan(raw)
+        # Serialized anew, the same plan may differ in its CDR padding bytes: recomputed.
+        dyn._on_plan(plan(1010.0, offset=0.01))
+        assert len(computed) == 2 and len(published) == 4
+        out = [deserialize_message(raw, JointTrajectory) for raw in published]
+        assert [_t(m) for m in out] == [1000.0, 1003.5, 1007.0, 1010.0]
+        efforts = [np.array([pt.effort for pt in m.points]) for m in out]
+        np.testing.assert_allclose(efforts[0], rnea_robot(model, q, qd, qdd), atol=1e-9)
+        assert np.array_equal(efforts[1], efforts[0]) and np.array_equal(efforts[2], efforts[0])
+        assert not np.array_equal(efforts[3], efforts[0])
+        # A sample of the third pass matches the restamped plan by its stamp.
+        dyn._on_plan(restamped(first, 1007.0))
+        t = 0.6
+        q_t, qd_t, qdd_t = state(t)
+        t_match, acc = dyn._plan.match(q_t, qd_t, 1007.0 + t)
+        assert t_match == pytest.approx(t, abs=1e-9)
+        np.testing.assert_allclose(acc, qdd_t, atol=1e-6)
     finally:
         dyn.destroy_node()
