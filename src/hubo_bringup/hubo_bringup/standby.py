@@ -21,7 +21,10 @@ after. A module run so must start its node with ``run_node`` (every node of the 
 
 Protocol (stdin, one line): ``{"cmd": [python, "-m", module, arg, ...]}``. A command that is not
 ``python -m module ...`` is exec'ed instead (no warm start, but still no fork). End of input,
-SIGINT or SIGTERM end the standby with exit code 0.
+SIGINT or SIGTERM end the standby with exit code 0. SIGINT and SIGTERM only request the stop
+(:mod:`hubo_kinematics.shutdown`, installed first of all, and rclpy initialised without its own
+handlers), as in a node started by ``run_node``: so the node a standby becomes stops exactly as a
+cold-started one, and a signal that arrives while it becomes the node is kept, not lost.
 """
 
 import argparse
@@ -30,7 +33,6 @@ import json
 import os
 import runpy
 import select
-import signal
 import sys
 import time
 
@@ -76,9 +78,9 @@ def set_title(cmd):
     return True
 
 
-def wait_for_line(stream, rclpy, on_idle):
-    """Return a line from ``stream`` (None at end of input or when rclpy shuts down)."""
-    while rclpy.ok():
+def wait_for_line(stream, running, on_idle):
+    """Return a line from ``stream`` (None at end of input or once ``running()`` is false)."""
+    while running():
         ready, _, _ = select.select([stream], [], [], POLL_S)
         if ready:
             line = stream.readline()
@@ -96,13 +98,14 @@ def main(argv=None):
                    'is printed once all are visible (or after %g s)' % READY_TIMEOUT_S)
     args = p.parse_args(argv)
     t0 = time.monotonic()
-    # As in run_node: rclpy's handler shuts the context down (which ends the wait);
-    # Python's KeyboardInterrupt is not wanted on top.
-    signal.signal(signal.SIGINT, lambda signum, frame: None)
+    # As run_node does, before the slow imports: a signal only requests the stop.
+    from hubo_kinematics import shutdown
+    shutdown.install()
     import rclpy
     from hubo_kinematics.ros_common import adopt_standby
+    from rclpy.signals import SignalHandlerOptions
     failed = preload([m for m in args.preload.split(',') if m])
-    rclpy.init(args=[])
+    rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
     placeholder = rclpy.create_node(f'_hubo_standby_{os.getpid()}', enable_rosout=False,
                                     start_parameter_services=False)
     expected = {n for n in args.expect.split(',') if n}
@@ -121,7 +124,8 @@ def main(argv=None):
             print(f'{STANDBY_READY} (up in {waited:.2f} s, pid {os.getpid()}){extra}',
                   flush=True)
 
-    line = wait_for_line(sys.stdin, rclpy, announce_when_ready)
+    line = wait_for_line(sys.stdin, lambda: rclpy.ok() and not shutdown.requested(),
+                         announce_when_ready)
     if line is None:
         placeholder.destroy_node()
         rclpy.try_shutdown()

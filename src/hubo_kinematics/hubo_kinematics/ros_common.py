@@ -4,14 +4,19 @@ ROS 2 plumbing shared by every node of the suite: QoS profiles, message helpers,
 This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 """
 
+import math
 import os
-import signal
 import sys
+import time
 
 import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rclpy.task import Future
+
+from . import shutdown
 
 # Streams (/joint_states, torques, vibration): reliable with a deep queue, so that the 12-22 ms
 # scheduler stalls of a small VM become latency instead of losses.
@@ -28,6 +33,7 @@ PLAN_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 SERVICE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          history=HistoryPolicy.KEEP_LAST)
 
+# [s] Longest slice of the spin loop; a stop request ends one at once (hubo_kinematics.shutdown).
 SPIN_PERIOD_S = 0.2
 # Executor of the stream nodes (trajectory, dynamics, vibration): 'events' (default) or 'single'.
 EXECUTOR_ENV = 'HUBO_EXECUTOR'
@@ -46,12 +52,58 @@ def stream_executor():
     return EventsExecutor()
 
 
+NS_PER_S = 1_000_000_000
+
+
+def duration_parts(t):
+    """
+    ``(sec, nanosec)`` of a builtin_interfaces Duration of ``t`` [s] (t >= 0), as ints.
+
+    >>> duration_parts(1.25), duration_parts(2.9999999999)
+    ((1, 250000000), (3, 0))
+    """
+    sec = math.floor(t)
+    nanosec = int(round((t - sec) * 1e9))
+    if nanosec >= NS_PER_S:
+        sec, nanosec = sec + 1, nanosec - NS_PER_S
+    return int(sec), nanosec
+
+
+def client_executor(context=None):
+    """
+    Return the executor for a service client: rclpy's EventsExecutor.
+
+    It takes a response in C++: 0.1 ms less per round trip than the SingleThreadedExecutor
+    for a ComputeFK answer here (``bench/load_services --single`` uses it, as ``hubo`` does).
+    """
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor(context=context)
+
+
+def wait_for_future(executor, future, timeout):
+    """
+    Spin ``executor`` until ``future`` is done or ``timeout`` [s] passed; tell whether it is done.
+
+    The EventsExecutor's ``spin_until_future_complete`` returns the moment the future completes
+    and leaves nothing behind; rclpy's own executors are spun in ``spin_once`` slices instead
+    (their ``spin_until_future_complete`` leaves a done callback behind per call).
+    """
+    deadline = time.monotonic() + timeout
+    events = not isinstance(executor, rclpy.executors.Executor)
+    while not future.done():
+        left = deadline - time.monotonic()
+        if left <= 0.0:
+            break
+        if events:
+            executor.spin_until_future_complete(future, timeout_sec=min(left, SPIN_PERIOD_S))
+        else:
+            executor.spin_once(timeout_sec=min(left, 0.05))
+    return future.done()
+
+
 def seconds_to_duration(t, duration_type):
     """Fill a builtin_interfaces Duration-like ``duration_type`` from ``t`` [s] (t >= 0)."""
-    sec = int(np.floor(t))
-    nanosec = int(round((t - sec) * 1e9))
-    if nanosec >= 1_000_000_000:
-        sec, nanosec = sec + 1, nanosec - 1_000_000_000
+    sec, nanosec = duration_parts(t)
     return duration_type(sec=sec, nanosec=nanosec)
 
 
@@ -65,34 +117,87 @@ def all_finite(values):
     return bool(np.all(np.isfinite(np.asarray(values, dtype=float))))
 
 
+class _Spinner:
+    """
+    Spin one executor in slices that a stop request ends at once (from the signal thread).
+
+    The EventsExecutor (rclpy.experimental) spins until a stop future completes (a slice ends
+    only at its timeout or that future: no return to Python per callback); rclpy's own executors
+    spin one callback at a time and are woken by a guard condition of the node (the
+    EventsExecutor does not support guard conditions, rclpy's executors do not end a
+    ``spin_once`` on ``wake()``).
+    """
+
+    def __init__(self, node, executor):
+        self.node, self.executor = node, executor
+        self.events = not isinstance(executor, rclpy.executors.Executor)
+        self.stop = Future() if self.events else None
+        self.guard = None if self.events else node.create_guard_condition(lambda: None)
+
+    def spin(self, timeout):
+        """Process callbacks for at most ``timeout`` [s] (less when woken)."""
+        if self.events:
+            self.executor.spin_until_future_complete(self.stop, timeout_sec=timeout)
+        else:
+            self.executor.spin_once(timeout_sec=timeout)
+
+    def wake(self):
+        """End the current slice (thread safe)."""
+        if self.events:
+            if not self.stop.done():
+                self.stop.set_result(True)
+        else:
+            self.guard.trigger()
+
+    def close(self):
+        """Release the guard condition (before the node is destroyed)."""
+        if self.guard is not None:
+            self.node.destroy_guard_condition(self.guard)
+            self.guard = None
+
+
 def spin_until_shutdown(node, executor=None):
     """
-    Spin ``node`` until SIGINT/SIGTERM, then destroy it and shut rclpy down cleanly.
+    Spin ``node`` until a stop is requested, then destroy it and shut rclpy down, in that order.
 
-    Uses a loop of ``spin_once`` with a finite timeout: a bare ``rclpy.spin`` was seen to hang
-    in ``wait_set.wait`` on SIGTERM from a non-interactive shell, and the EventsExecutor of this
-    rclpy busy-loops without a timeout. rclpy's own SIGINT/SIGTERM handlers (installed by
-    ``rclpy.init``) shut the context down, which ends the loop.
+    A stop is requested by SIGINT/SIGTERM once :func:`hubo_kinematics.shutdown.install` has set
+    the handlers (:func:`run_node` does), or by :func:`hubo_kinematics.shutdown.request`; the
+    loop also ends when the context is shut down elsewhere. The loop checks between callbacks,
+    so every callback runs on a valid context (no "publisher's context is invalid" at a stop);
+    the executor is woken at once by the stop request (:class:`_Spinner`). Slices have a finite
+    timeout: a bare ``rclpy.spin`` was seen to hang in ``wait_set.wait`` on SIGTERM, and the
+    EventsExecutor of this rclpy busy-loops without one.
     """
+    context = node.context
     if executor is None:
-        executor = rclpy.executors.SingleThreadedExecutor()
+        executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
+    spinner = _Spinner(node, executor)
+    shutdown.add_wake_hook(spinner.wake)
     try:
-        while rclpy.ok():
+        while not shutdown.requested() and context.ok():
             try:
-                executor.spin_once(timeout_sec=SPIN_PERIOD_S)
+                spinner.spin(SPIN_PERIOD_S)
+            except ExternalShutdownException:
+                break
             except Exception:
-                # A signal may shut the context down while a callback runs; its publish then
-                # fails. That is a shutdown, not a crash; anything else is a real error.
-                if rclpy.ok():
+                # With the context shut down by someone else (rclpy.shutdown from another
+                # thread) a callback's publish fails: that is a shutdown, not a crash.
+                if context.ok():
                     raise
-    except (KeyboardInterrupt, ExternalShutdownException):
+                break
+    except KeyboardInterrupt:   # spun without run_node's handlers: Ctrl-C stops it too
         pass
     finally:
+        shutdown.remove_wake_hook(spinner.wake)
+        spinner.close()
         executor.remove_node(node)
+        executor.shutdown()       # the EventsExecutor drops its callbacks while they are valid
         node.destroy_node()
-        if rclpy.ok():
-            rclpy.try_shutdown()
+        if context is rclpy.get_default_context():
+            rclpy.try_shutdown()        # which also lets a later rclpy.init start afresh
+        else:
+            rclpy.try_shutdown(context=context)
 
 
 # Filled by hubo_bringup.standby (a warm standby process about to become a node): rclpy is
@@ -109,7 +214,10 @@ def adopt_standby(placeholder):
     rclpy context). :func:`run_node` then skips ``rclpy.init``, gives the node its command-line
     ROS arguments as ``cli_args`` and destroys the placeholder once the real node exists (the
     participant lives on with it), so the node's endpoints are matched by the running suite
-    within milliseconds instead of after a new participant's discovery.
+    within milliseconds instead of after a new participant's discovery. The standby has
+    installed the stop handlers (:func:`hubo_kinematics.shutdown.install`) and initialised
+    rclpy without its own (``SignalHandlerOptions.NO``), as :func:`run_node` does: the node
+    stops the same way, and a signal that came during the promotion is not lost.
     """
     _STANDBY['placeholder'] = placeholder
 
@@ -127,21 +235,19 @@ def ros_arguments(args):
 
 def run_node(node_factory, args=None, executor_factory=None):
     """
-    Console-script body: init rclpy, build the node, spin until shutdown.
+    Console-script body: init rclpy, build the node, spin until a stop request, clean up.
 
-    ``node_factory`` accepts the keyword ``cli_args`` of ``rclpy.node.Node`` (used in a warm
-    standby, see :func:`adopt_standby`; ``args`` None means ``sys.argv`` as for ``rclpy.init``).
+    SIGINT and SIGTERM request the stop (:mod:`hubo_kinematics.shutdown`; rclpy's own handlers,
+    which shut the context down under running callbacks, are not installed). ``node_factory``
+    accepts the keyword ``cli_args`` of ``rclpy.node.Node`` (used in a warm standby, see
+    :func:`adopt_standby`, which has initialised rclpy the same way; ``args`` None means
+    ``sys.argv`` as for ``rclpy.init``).
     """
     placeholder = _STANDBY.pop('placeholder', None)
     if placeholder is None:
-        # rclpy's SIGINT handler shuts the context down and then chains to Python's, whose
-        # KeyboardInterrupt would land inside whatever callback runs (logged as FATAL by the
-        # executor). The context shutdown alone ends the spin loop, so Python's part is a
-        # no-op. It must be set before rclpy.init (which wraps it): setting it afterwards
-        # replaces rclpy's handler, which is why a warm standby, initialised already, has
-        # done it itself.
-        signal.signal(signal.SIGINT, lambda signum, frame: None)
-        rclpy.init(args=args)
+        # Off the main thread no handler can be set: rclpy's then, as before.
+        rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO
+                   if shutdown.install() else None)
     try:
         if placeholder is None:
             node = node_factory()
@@ -152,7 +258,7 @@ def run_node(node_factory, args=None, executor_factory=None):
         rclpy.try_shutdown()
         return
     except Exception:
-        stopped = not rclpy.ok()  # a SIGTERM during start-up invalidates the context
+        stopped = not rclpy.ok()  # the context was shut down during start-up
         rclpy.try_shutdown()
         if stopped:
             return

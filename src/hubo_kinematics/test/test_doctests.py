@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ['frames', 'ik', 'kinematics', 'model', 'scalar', 'workspace']
+MODULES = ['frames', 'ik', 'kinematics', 'model', 'scalar', 'shutdown', 'workspace']
 
 
 @pytest.mark.parametrize('name', MODULES)

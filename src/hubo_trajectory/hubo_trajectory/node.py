@@ -150,7 +150,11 @@ class TrajectoryNode(Node):
     def _on_timer(self):
         try:
             self._tick()
-        except Exception:  # noqa: B902 - SIGTERM may shut the context down mid-callback
+        except Exception:  # noqa: B902 - see below
+            # The suite's run loop stops between callbacks (ros_common.spin_until_shutdown), so
+            # a signal never invalidates the context under this callback; a context shut down
+            # by someone else (rclpy.shutdown from another thread) fails the publish: that is a
+            # shutdown, and caught here, since an EventsExecutor logs an escaped one as FATAL.
             if self.context.ok():
                 raise
 

@@ -180,8 +180,9 @@ class VibrationNode(Node):
 
     def destroy_node(self):
         """Log the loop statistics, then destroy."""
-        # After a SIGINT the context is shut down already and the node's logger would also try
-        # /rosout ("Failed to publish log message to rosout"); a logger of no node only prints.
+        # run_node destroys the node before it shuts the context down; destroyed after a
+        # shutdown (by someone else), the node's logger would also try /rosout ("Failed to
+        # publish log message to rosout"): a logger of no node only prints.
         logger = self.get_logger() if self.context.ok() else \
             rclpy.logging.get_logger(f'{self.get_name()}.shutdown')
         logger.info(self.loop_stats())
