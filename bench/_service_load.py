@@ -19,6 +19,14 @@ Checks (:func:`check`): every call answered; FK answers equal the core
 (hubo_kinematics.kinematics.forward_kinematics and position_jacobian, moved to the frame by
 hubo_kinematics.frames) within :data:`FK_TOL`; every IK answer has success, 6 in-limit values,
 and the core FK of the answer is within the IK tolerance (ik.DEFAULT_TOL) of the target.
+
+Single-client comparison (:func:`single_client_round_trips`, ``bench/load_services --single``):
+one client process, one call at a time, round robin over :data:`SINGLE_SERVICES`: the trivial
+std_srvs/Trigger service and the replayed FK and IK answers of ``bench/_floor_server.py`` (the
+floor of rclpy and of these message types), and the node's /hubo/compute_fk and /hubo/solve_ik
+for the README's requests (:func:`single_requests`). The same client code for all: an
+EventsExecutor spun until the call's future completes (hubo_kinematics.ros_common
+.wait_for_future, as the ``hubo`` CLI does).
 """
 
 import multiprocessing
@@ -38,6 +46,124 @@ IK_SLACK = 1e-12     # [m] on top of the IK tolerance, for rounding of the check
 # Reply queue of each client (reliable, keep last). rclpy's default service QoS keeps 10: replies
 # were seen lost with it when 8 clients share 2 cores (1 in 10,000 calls, 1 in flight each).
 CLIENT_DEPTH = 1000
+
+
+# Single-client comparison: (name, service type, service), in the order they are printed.
+TRIVIAL = '/bench/trivial'
+REPLAY_FK, REPLAY_IK = '/bench/replay/compute_fk', '/bench/replay/solve_ik'
+SINGLE_SERVICES = (('trivial', 'Trigger', TRIVIAL), ('replay compute_fk', 'ComputeFK', REPLAY_FK),
+                   ('replay solve_ik', 'SolveIK', REPLAY_IK),
+                   ('compute_fk', 'ComputeFK', '/hubo/compute_fk'),
+                   ('solve_ik', 'SolveIK', '/hubo/solve_ik'))
+
+
+def single_requests():
+    """The README's requests: {'compute_fk': ComputeFK.Request, 'solve_ik': SolveIK.Request}."""
+    from geometry_msgs.msg import PointStamped
+    from hubo_interfaces.srv import ComputeFK, SolveIK
+    target = PointStamped()
+    target.header.frame_id = 'base_link'
+    target.point.x, target.point.y, target.point.z = 0.1, -0.15, -1.1
+    return {'compute_fk': ComputeFK.Request(leg='left', joint_positions=[0.0, 0.0, 0.0, 0.5,
+                                                                         -0.5, 0.0],
+                                            frame_id='base_link'),
+            'solve_ik': SolveIK.Request(leg='right', target=target, method='')}
+
+
+def _answer_values(response):
+    """The numbers and text of an FK or IK answer (its stamp left out), for comparisons."""
+    if hasattr(response, 'jacobian'):
+        pose = response.foot_pose
+        p, o = pose.pose.position, pose.pose.orientation
+        return (response.success, response.message, pose.header.frame_id,
+                (p.x, p.y, p.z, o.x, o.y, o.z, o.w), tuple(response.jacobian))
+    # The message ends with the solve time, which differs from call to call.
+    return (response.success, response.message.rsplit(',', 1)[0],
+            tuple(response.joint_positions), response.position_error,
+            tuple(tuple(pt.positions) for pt in response.path.points))
+
+
+def _single_client(domain_id, calls, warmup, timeout, queue):
+    """Body of the single client process: every service of SINGLE_SERVICES, round robin."""
+    from hubo_interfaces.srv import ComputeFK, SolveIK
+    from hubo_kinematics.ros_common import client_executor, SERVICE_QOS, wait_for_future
+    import rclpy
+    from rclpy.context import Context
+    from std_srvs.srv import Trigger
+
+    types = {'Trigger': Trigger, 'ComputeFK': ComputeFK, 'SolveIK': SolveIK}
+    requests = single_requests()
+    requests.update({'trivial': Trigger.Request(), 'replay compute_fk': requests['compute_fk'],
+                     'replay solve_ik': requests['solve_ik']})
+    latency = {name: [] for name, _, _ in SINGLE_SERVICES}
+    answers, errors = {}, []
+    context = Context()
+    rclpy.init(context=context, domain_id=domain_id)
+    node = rclpy.create_node('single_client', context=context)
+    executor = client_executor(context)
+    executor.add_node(node)
+    try:
+        clients = {name: node.create_client(types[kind], service, qos_profile=SERVICE_QOS)
+                   for name, kind, service in SINGLE_SERVICES}
+        for name, client in clients.items():
+            if not client.wait_for_service(timeout_sec=30.0):
+                raise RuntimeError(f'service {client.srv_name} not found')
+        for i in range(warmup + calls):
+            for name, client in clients.items():
+                t0 = time.perf_counter()
+                future = client.call_async(requests[name])
+                done = wait_for_future(executor, future, timeout)
+                took = time.perf_counter() - t0
+                if not done:
+                    client.remove_pending_request(future)
+                    errors.append(f'{name}: no answer within {timeout:g} s')
+                elif not future.result().success:
+                    errors.append(f'{name}: success=false: {future.result().message}')
+                elif i >= warmup:
+                    latency[name].append(took)
+                if done and name != 'trivial' and name not in answers:
+                    answers[name] = _answer_values(future.result())
+            if len(errors) > 10:
+                break
+        for kind in ('compute_fk', 'solve_ik'):
+            if answers.get(kind) != answers.get(f'replay {kind}'):
+                errors.append(f"the replayed {kind} answer differs from the node's")
+    except Exception as exc:  # noqa: B902 - reported to the parent, which fails loudly
+        errors.append(repr(exc))
+    finally:
+        executor.remove_node(node)
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+    queue.put({'latency': latency, 'errors': errors})
+
+
+def single_client_round_trips(calls, domain_id=None, timeout=10.0, warmup=100):
+    """
+    Round trips [s] of one client, one call at a time, to every service of SINGLE_SERVICES.
+
+    ``calls`` measured calls per service after ``warmup`` unmeasured rounds, round robin (so a
+    drift of the machine's speed hits every service alike). The services must be up: the
+    kinematics node and ``bench/_floor_server.py``. Returns ``{'latency': {name: [s, ...]},
+    'errors': [text]}``.
+    """
+    if domain_id is None:
+        domain_id = int(os.environ['ROS_DOMAIN_ID'])
+    ctx = multiprocessing.get_context('spawn')
+    queue = ctx.Queue()
+    proc = ctx.Process(target=_single_client, daemon=True,
+                       args=(domain_id, calls, warmup, timeout, queue))
+    proc.start()
+    try:
+        return queue.get(timeout=120.0 + (calls + warmup) * len(SINGLE_SERVICES) * 0.05)
+    except Exception as exc:  # noqa: B902 - a client that hung or died: reported, not raised
+        return {'latency': {name: [] for name, _, _ in SINGLE_SERVICES},
+                'errors': [f'single client: {exc!r}']}
+    finally:
+        proc.join(timeout=10.0)
+        if proc.is_alive():
+            proc.terminate()
+            proc.join(timeout=5.0)
 
 
 def make_requests(n_calls, rng_seed=0, ik_fraction=0.5):

@@ -22,7 +22,6 @@ from importlib import metadata
 import math
 import os
 import sys
-import time
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_NO_SERVICE = 0, 1, 2, 3
 ENTRY_POINT_GROUP = 'hubo.cli'
@@ -40,13 +39,12 @@ def call_service(srv_type, name, request, wait_timeout=10.0, call_timeout=30.0):
     not answer within ``call_timeout`` [s].
     """
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
 
-    from .ros_common import SERVICE_QOS
+    from .ros_common import client_executor, SERVICE_QOS, wait_for_future
 
     rclpy.init()
     node = rclpy.create_node(f'hubo_cli_{os.getpid()}')
-    executor = SingleThreadedExecutor()
+    executor = client_executor()
     executor.add_node(node)
     try:
         client = node.create_client(srv_type, name, qos_profile=SERVICE_QOS)
@@ -55,14 +53,12 @@ def call_service(srv_type, name, request, wait_timeout=10.0, call_timeout=30.0):
                 f'service {name} not available after {wait_timeout:g} s: is the node running '
                 f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")})?')
         future = client.call_async(request)
-        deadline = time.monotonic() + call_timeout
-        while not future.done() and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
-        if not future.done():
+        if not wait_for_future(executor, future, call_timeout):
             raise ServiceUnavailable(f'service {name} did not answer within {call_timeout:g} s')
         return future.result()
     finally:
         executor.remove_node(node)
+        executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
 

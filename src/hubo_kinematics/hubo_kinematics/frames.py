@@ -17,6 +17,8 @@ For example (a point 1 m to the robot's left, in dh_base, is (0, 1, 0) in base_l
 [0.0, -1.0, 0.0]
 """
 
+import math
+
 import numpy as np
 
 from .exceptions import InvalidRequest
@@ -95,29 +97,77 @@ def quaternion_from_matrix(R):
     """
     Return the unit quaternion (x, y, z, w) of a rotation matrix ``R`` (3, 3), with w >= 0.
 
-    Shepperd's method (numerically safe for every rotation).
+    Shepperd's method (numerically safe for every rotation); :func:`quaternion_xyzw` as an array.
 
     >>> quaternion_from_matrix(np.diag([1.0, -1.0, -1.0])).round(12).tolist()
     [1.0, 0.0, 0.0, 0.0]
     """
-    R = np.asarray(R, dtype=float)
-    trace = R[0, 0] + R[1, 1] + R[2, 2]
-    k = int(np.argmax([trace, R[0, 0], R[1, 1], R[2, 2]]))
+    return np.array(quaternion_xyzw(np.asarray(R, dtype=float).tolist()))
+
+
+def quaternion_xyzw(R):
+    """
+    Return the unit quaternion (x, y, z, w) of rotation ``R`` (3 rows of 3 floats), w >= 0.
+
+    Scalar Shepperd's method (no numpy: a few microseconds for one rotation).
+
+    >>> quaternion_xyzw([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]])
+    (1.0, 0.0, 0.0, 0.0)
+    """
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    trace = r00 + r11 + r22
+    diagonal = (trace, r00, r11, r22)
+    k = max(range(4), key=diagonal.__getitem__)   # the first largest, as numpy's argmax
     if k == 0:
-        s = 2.0 * np.sqrt(1.0 + trace)
-        q = [(R[2, 1] - R[1, 2]) / s, (R[0, 2] - R[2, 0]) / s, (R[1, 0] - R[0, 1]) / s, s / 4]
+        s = 2.0 * math.sqrt(1.0 + trace)
+        q = ((r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s, s / 4)
     elif k == 1:
-        s = 2.0 * np.sqrt(1.0 + R[0, 0] - R[1, 1] - R[2, 2])
-        q = [s / 4, (R[0, 1] + R[1, 0]) / s, (R[0, 2] + R[2, 0]) / s, (R[2, 1] - R[1, 2]) / s]
+        s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
+        q = (s / 4, (r01 + r10) / s, (r02 + r20) / s, (r21 - r12) / s)
     elif k == 2:
-        s = 2.0 * np.sqrt(1.0 - R[0, 0] + R[1, 1] - R[2, 2])
-        q = [(R[0, 1] + R[1, 0]) / s, s / 4, (R[1, 2] + R[2, 1]) / s, (R[0, 2] - R[2, 0]) / s]
+        s = 2.0 * math.sqrt(1.0 - r00 + r11 - r22)
+        q = ((r01 + r10) / s, s / 4, (r12 + r21) / s, (r02 - r20) / s)
     else:
-        s = 2.0 * np.sqrt(1.0 - R[0, 0] - R[1, 1] + R[2, 2])
-        q = [(R[0, 2] + R[2, 0]) / s, (R[1, 2] + R[2, 1]) / s, s / 4, (R[1, 0] - R[0, 1]) / s]
-    q = np.array(q)
-    q /= np.linalg.norm(q)
-    return -q if q[3] < 0 else q
+        s = 2.0 * math.sqrt(1.0 - r00 - r11 + r22)
+        q = ((r02 + r20) / s, (r12 + r21) / s, s / 4, (r10 - r01) / s)
+    x, y, z, w = q
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    x, y, z, w = x / norm, y / norm, z / norm, w / norm
+    return (-x, -y, -z, -w) if w < 0 else (x, y, z, w)
+
+
+def rotation_translation(frame, model=None):
+    """
+    ``(R, t)`` of T_frame_dh_base as floats: R 3 rows of 3, t 3 values (for scalar code paths).
+
+    With :func:`rotate`, :func:`transform_point` and :func:`transform_point_back` it gives the
+    same numbers as the array functions above for one point, vector or pose.
+    """
+    T = transform_frame_dh_base(frame, model)
+    return (tuple(tuple(float(v) for v in row[:3]) for row in T[:3]),
+            tuple(float(v) for v in T[:3, 3]))
+
+
+def rotate(R, v):
+    """``R v`` for R 3 rows of 3 floats and a 3-vector ``v`` (a tuple)."""
+    x, y, z = v
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    return (r00 * x + r01 * y + r02 * z, r10 * x + r11 * y + r12 * z, r20 * x + r21 * y + r22 * z)
+
+
+def transform_point(R, t, p):
+    """``R p + t``: point ``p`` (3 floats) in dh_base expressed in the frame of ``(R, t)``."""
+    x, y, z = p
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    return (r00 * x + r01 * y + r02 * z + t[0], r10 * x + r11 * y + r12 * z + t[1],
+            r20 * x + r21 * y + r22 * z + t[2])
+
+
+def transform_point_back(R, t, p):
+    """``R^T (p - t)``: point ``p`` (3 floats) of the frame of ``(R, t)`` in dh_base."""
+    x, y, z = p[0] - t[0], p[1] - t[1], p[2] - t[2]
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R
+    return (x * r00 + y * r10 + z * r20, x * r01 + y * r11 + z * r21, x * r02 + y * r12 + z * r22)
 
 
 def matrix_from_quaternion(quat):

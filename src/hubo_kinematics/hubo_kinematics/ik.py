@@ -210,7 +210,11 @@ def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
     _check_positive('timeout', timeout)
     _check_positive('max_iterations', max_iterations, integer=True)
     if rng is None or isinstance(rng, (int, np.integer)):
-        rng = np.random.default_rng(DEFAULT_RNG_SEED if rng is None else int(rng))
+        # The generator of the restarts is made at the first restart (most solves need none,
+        # and making one costs about as much as a whole solve): the same numbers either way.
+        rng = DEFAULT_RNG_SEED if rng is None else int(rng)
+    elif not isinstance(rng, np.random.Generator):
+        rng = np.random.default_rng(rng)
     return _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_duration)
 
 
@@ -300,6 +304,7 @@ def _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_dur
         if err2 <= tol2 or timed_out or iterations >= max_iterations:
             break
         restarts += 1
+        rng = np.random.default_rng(rng)     # an int seed the first time, then the generator
         start = [float(v) for v in rng.uniform(lower, upper)]
     error = math.sqrt(best_err2)
     q_best = np.array(best_q)

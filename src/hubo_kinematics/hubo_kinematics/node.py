@@ -24,23 +24,30 @@ under the GIL a multi-threaded executor would not serve two requests faster, and
 MultiThreadedExecutor adds latency (see PLATFORM_NOTES); concurrent clients are queued and each
 request is bounded by its timeout (robust) or step count (paper). The EventsExecutor halves the
 round-trip latency of the SingleThreadedExecutor here; it is spun with a finite timeout.
+
+Per request, the shell does no numpy and no parameter lookups: the scalar kinematics
+(:mod:`hubo_kinematics.scalar`) and the scalar frame changes of :mod:`hubo_kinematics.frames`
+(the same numbers as the array functions), parameter values kept current by a callback, and
+the response's own messages filled in place (``bench/load_services --single`` compares the round
+trips with a trivial service's and with the same answers replayed by a server that computes
+nothing).
 """
 
-from builtin_interfaces.msg import Duration
-from geometry_msgs.msg import PoseStamped
+import math
+
 from hubo_interfaces.srv import ComputeFK, SolveIK
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterType, SetParametersResult)
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from trajectory_msgs.msg import JointTrajectoryPoint
 
 from . import frames, ik
 from .exceptions import InvalidRequest, KinematicsError, UnreachableTarget
 from .kinematics import get_leg
-from .model import load_model
-from .ros_common import run_node, seconds_to_duration, SERVICE_QOS
+from .model import FRAME_BASE_LINK, FRAME_DH_BASE, load_model
+from .ros_common import duration_parts, NS_PER_S, run_node, SERVICE_QOS
 from .scalar import scalar_leg
 
 # name: (default, description, (min, max)); integers when the default is an int.
@@ -75,9 +82,15 @@ class KinematicsNode(Node):
     def __init__(self, **kwargs):
         super().__init__('hubo_kinematics', **kwargs)
         self.model = load_model()
+        # dh_base -> frame as floats, for the scalar per-request code (no numpy per call).
+        self._frames = frame_transforms(self.model)
         for name, (default, text, bounds) in PARAMETERS.items():
             self.declare_parameter(name, default, _descriptor(name, default, text, bounds))
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        # The values used per request, kept current here (no parameter lookups per call).
+        self._params = {}
+        self._cache_parameters()
+        self.add_post_set_parameters_callback(self._cache_parameters)
         self.create_service(ComputeFK, '/hubo/compute_fk', self._guarded(self._compute_fk),
                             qos_profile=SERVICE_QOS)
         self.create_service(SolveIK, '/hubo/solve_ik', self._guarded(self._solve_ik),
@@ -95,8 +108,8 @@ class KinematicsNode(Node):
                 return response
         return wrapper
 
-    def _param(self, name):
-        return self.get_parameter(name).value
+    def _cache_parameters(self, changed=None):
+        self._params = {name: self.get_parameter(name).value for name in PARAMETERS}
 
     def _on_set_parameters(self, params):
         for p in params:
@@ -114,79 +127,109 @@ class KinematicsNode(Node):
                                            reason=f'{p.name}={value} not in [{lo}, {hi}]')
         return SetParametersResult(successful=True)
 
+    def _now_ns(self):
+        return self.get_clock().now().nanoseconds
+
     def _compute_fk(self, request, response):
-        try:
-            leg = get_leg(request.leg, self.model)
-            q = _joint_vector(request.joint_positions, 'joint_positions')
-            frame = frames.check_frame(request.frame_id)
-            T_dh, J_dh = scalar_leg(leg).pose_and_jacobian(q)
-            T = frames.transform_from_dh_base(T_dh, frame, self.model)
-            J = frames.jacobian_from_dh_base(J_dh, frame, self.model)
-        except KinematicsError as exc:
-            response.success, response.message = False, str(exc)
-            return response
-        response.foot_pose = self._pose(T, frame)
-        response.jacobian = [float(v) for v in J.reshape(-1)]
-        response.success = True
-        response.message = f'{leg.name} foot at {_fmt(T[:3, 3])} m in {frame}'
-        return response
+        return fk_answer(request, response, self.model, self._frames, self._now_ns)
 
     def _solve_ik(self, request, response):
-        try:
-            leg = get_leg(request.leg, self.model)
-            frame = frames.check_frame(request.target.header.frame_id)
-            p = request.target.point
-            target = frames.point_to_dh_base([p.x, p.y, p.z], frame, self.model)
-            seed = (_joint_vector(request.seed, 'seed') if len(request.seed) else None)
-            timeout = float(request.timeout)
-            if not np.isfinite(timeout) or timeout < 0.0:
-                raise InvalidRequest(f'timeout must be >= 0 s (0 = default), got {timeout}')
-            result = ik.solve_ik(
-                leg, target, seed=seed, method=request.method,
-                tol=self._param('ik_tolerance'), timeout=timeout or self._param('ik_timeout'),
-                max_iterations=self._param('ik_max_iterations'),
-                paper_steps=self._param('paper_steps'), rng=self._param('rng_seed'),
-                path_duration=self._param('path_duration'), model=self.model)
-            response.success = True
-            response.message = _summary(result)
-        except UnreachableTarget as exc:
-            result = exc.result
-            response.success, response.message = False, str(exc)
-            response.position_error = float(exc.position_error)
-        except KinematicsError as exc:
-            response.success, response.message = False, str(exc)
-            return response
-        if result is not None:
-            response.joint_positions = [float(v) for v in result.q]
-            response.position_error = float(result.position_error)
-            response.path = self._path(leg, result)
+        return ik_answer(request, response, self.model, self._frames, self._params)
+
+
+def frame_transforms(model):
+    """``{frame: (R, t)}`` of both public frames (floats, see frames.rotation_translation)."""
+    return {f: frames.rotation_translation(f, model) for f in (FRAME_BASE_LINK, FRAME_DH_BASE)}
+
+
+def fk_answer(request, response, model, transforms, now_ns):
+    """
+    Fill ``response`` (ComputeFK.Response) for ``request`` in place; return it.
+
+    ``transforms`` is :func:`frame_transforms` of ``model``; ``now_ns()`` gives the stamp [ns]
+    of the pose. Scalar code, the twin of ``pose_and_jacobian`` + ``frames.*_from_dh_base``
+    (the same numbers), and the response's own messages filled: no numpy, no new messages.
+    """
+    try:
+        leg = get_leg(request.leg, model)
+        q = _joint_vector(request.joint_positions, 'joint_positions')
+        frame = frames.check_frame(request.frame_id)
+        px, py, pz, cols, axes = scalar_leg(leg).pose_jac(q)
+    except KinematicsError as exc:
+        response.success, response.message = False, str(exc)
         return response
+    R, t = transforms[frame]
+    position = frames.transform_point(R, t, (px, py, pz))
+    x, y, z = (frames.rotate(R, axis) for axis in axes)
+    pose = response.foot_pose
+    pose.header.stamp.sec, pose.header.stamp.nanosec = divmod(now_ns(), NS_PER_S)
+    pose.header.frame_id = frame
+    p, o = pose.pose.position, pose.pose.orientation
+    p.x, p.y, p.z = position
+    rotation = ((x[0], y[0], z[0]), (x[1], y[1], z[1]), (x[2], y[2], z[2]))
+    o.x, o.y, o.z, o.w = frames.quaternion_xyzw(rotation)
+    columns = [frames.rotate(R, c) for c in cols]
+    response.jacobian = [c[row] for row in range(3) for c in columns]
+    response.success = True
+    response.message = f'{leg.name} foot at {_fmt(position)} m in {frame}'
+    return response
 
-    def _pose(self, T, frame):
-        msg = PoseStamped()
-        msg.header.stamp = self.get_clock().now().to_msg()
-        msg.header.frame_id = frame
-        pos = msg.pose.position
-        pos.x, pos.y, pos.z = (float(v) for v in T[:3, 3])
-        o = msg.pose.orientation
-        o.x, o.y, o.z, o.w = (float(v) for v in frames.quaternion_from_matrix(T[:3, :3]))
-        return msg
 
-    def _path(self, leg, result):
-        traj = JointTrajectory()
-        traj.joint_names = list(leg.joint_names)
-        traj.points = [
-            JointTrajectoryPoint(positions=[float(v) for v in q],
-                                 time_from_start=seconds_to_duration(float(t), Duration))
-            for q, t in zip(result.path, result.time)]
-        return traj
+def ik_answer(request, response, model, transforms, params):
+    """
+    Fill ``response`` (SolveIK.Response) for ``request`` in place; return it.
+
+    ``transforms`` is :func:`frame_transforms` of ``model``, ``params`` the node's parameter
+    values by name (:data:`PARAMETERS`).
+    """
+    try:
+        leg = get_leg(request.leg, model)
+        frame = frames.check_frame(request.target.header.frame_id)
+        p = request.target.point
+        target = frames.transform_point_back(*transforms[frame], (p.x, p.y, p.z))
+        seed = (_joint_vector(request.seed, 'seed') if len(request.seed) else None)
+        timeout = float(request.timeout)
+        if not math.isfinite(timeout) or timeout < 0.0:
+            raise InvalidRequest(f'timeout must be >= 0 s (0 = default), got {timeout}')
+        result = ik.solve_ik(
+            leg, target, seed=seed, method=request.method, tol=params['ik_tolerance'],
+            timeout=timeout or params['ik_timeout'], max_iterations=params['ik_max_iterations'],
+            paper_steps=params['paper_steps'], rng=params['rng_seed'],
+            path_duration=params['path_duration'], model=model)
+        response.success = True
+        response.message = _summary(result)
+    except UnreachableTarget as exc:
+        result = exc.result
+        response.success, response.message = False, str(exc)
+        response.position_error = float(exc.position_error)
+    except KinematicsError as exc:
+        response.success, response.message = False, str(exc)
+        return response
+    if result is not None:
+        response.joint_positions = result.q.tolist()
+        response.position_error = float(result.position_error)
+        _fill_path(response.path, leg, result)
+    return response
+
+
+def _fill_path(traj, leg, result):
+    """Fill JointTrajectory ``traj`` in place with the IK path of ``result`` (the leg's joints)."""
+    traj.joint_names = list(leg.joint_names)
+    points = []
+    for q, t in zip(result.path.tolist(), result.time.tolist()):
+        point = JointTrajectoryPoint(positions=q)
+        stamp = point.time_from_start
+        stamp.sec, stamp.nanosec = duration_parts(t)
+        points.append(point)
+    traj.points = points
 
 
 def _joint_vector(values, name):
-    q = np.array(values, dtype=float)
-    if q.shape != (6,):
+    """Return the 6 joint values of a request field as floats (a list); InvalidRequest."""
+    if len(values) != 6:
         raise InvalidRequest(f'{name} must have 6 values (DH order), got {len(values)}')
-    if not np.all(np.isfinite(q)):
+    q = [float(v) for v in values]
+    if not all(map(math.isfinite, q)):
         raise InvalidRequest(f'{name} contains NaN or inf')
     return q
 
