@@ -60,7 +60,8 @@ def header_stamp_ns(raw):
     >>> header_stamp_ns(bytes([0, 1, 0, 0]) + struct.pack('<iI', 2, 5))
     2000000005
     """
-    sec, nsec = struct.unpack_from('<iI', raw, 4)
+    from hubo_kinematics.ros_common import header_stamp
+    sec, nsec = header_stamp(raw)
     return sec * 1_000_000_000 + nsec
 
 

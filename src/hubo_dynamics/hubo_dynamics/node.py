@@ -13,15 +13,14 @@ logged (once per kind, then at most every 5 s) and skipped.
 
 import collections
 import enum
-import struct
 import time
 
 from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.plan import Plan, PlanError
 from hubo_dynamics.rnea import LegDynamics, rnea_fast, rnea_robot
 from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import (duration_to_seconds, PLAN_QOS, run_node, stream_executor,
-                                        STREAM_QOS)
+from hubo_kinematics.ros_common import (duration_to_seconds, header_stamp, PLAN_QOS, restamped,
+                                        run_node, STAMP_BYTES, stream_executor, STREAM_QOS)
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
@@ -30,7 +29,6 @@ from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 LOG_PERIOD_S = 5.0
-_STAMP = slice(4, 12)   # header.stamp (int32 sec, uint32 nanosec) in a serialized message
 _MASS_TEXT = '6 link masses [kg] >= 0, DH order (default: the model file estimates), '
 
 
@@ -176,15 +174,14 @@ class DynamicsNode(Node):
         torque stream by as much at every pass. Any other plan (serialized anew, equal plans
         can differ in their CDR padding bytes) is computed.
         """
-        head, stamp_bytes, body = raw[:_STAMP.start], raw[_STAMP], raw[_STAMP.stop:]
-        sec, nanosec = struct.unpack('<iI' if raw[1] & 1 else '>iI', stamp_bytes)  # CDR LE/BE
+        sec, nanosec = header_stamp(raw)
         stamp = sec + nanosec * 1e-9
+        unstamped = (raw[:STAMP_BYTES.start], raw[STAMP_BYTES.stop:])
         self._plan_raw = raw
-        if self._plan_cache is not None and self._plan_cache[0] == (head, body):
+        if self._plan_cache is not None and self._plan_cache[0] == unstamped:
             _, plan, torque_raw = self._plan_cache
             self._plan = plan.restamped(stamp if stamp > 0.0 else None)
-            self._plan_pub.publish(torque_raw[:_STAMP.start] + stamp_bytes
-                                   + torque_raw[_STAMP.stop:])
+            self._plan_pub.publish(restamped(torque_raw, sec, nanosec))
             return
         msg = deserialize_message(raw, JointTrajectory)
         order = self._order(msg.joint_names)
@@ -208,9 +205,7 @@ class DynamicsNode(Node):
                       for p, v, a, e, pt in zip(plan.positions, plan.velocities,
                                                 plan.accelerations, tau, msg.points)]
         torque_raw = serialize_message(out)
-        # The fast path copies the stamp bytes: only when both messages have one byte order.
-        self._plan_cache = ((head, body) if torque_raw[:2] == head[:2] else None, plan,
-                            torque_raw)
+        self._plan_cache = (unstamped, plan, torque_raw)
         self._plan_pub.publish(torque_raw)
         self.get_logger().info(f'plan of {len(times)} points, {plan.duration:.3f} s: torques out')
 

@@ -6,6 +6,7 @@ This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 
 import math
 import os
+import struct
 import sys
 import time
 
@@ -110,6 +111,39 @@ def seconds_to_duration(t, duration_type):
 def duration_to_seconds(duration):
     """Seconds [s] of a builtin_interfaces Duration or Time."""
     return duration.sec + duration.nanosec * 1e-9
+
+
+# header.stamp (int32 sec, uint32 nanosec) of a serialized message that starts with a Header:
+# CDR bytes 4..12, after the 4-byte encapsulation header (whose second byte says the order).
+STAMP_BYTES = slice(4, 12)
+
+
+def _stamp_format(raw):
+    return '<iI' if raw[1] & 1 else '>iI'
+
+
+def header_stamp(raw):
+    """
+    ``(sec, nanosec)`` of the header stamp of a serialized message (CDR, little or big endian).
+
+    >>> header_stamp(bytes([0, 1, 0, 0]) + struct.pack('<iI', 2, 5) + bytes(4))
+    (2, 5)
+    """
+    return struct.unpack_from(_stamp_format(raw), raw, STAMP_BYTES.start)
+
+
+def restamped(raw, sec, nanosec):
+    """
+    Return serialized message ``raw`` with its header stamp set to ``sec``, ``nanosec``.
+
+    Republishing a large message restamped costs microseconds; converting and serializing it
+    again costs milliseconds (a 600-point JointTrajectory: 15-30 ms here).
+
+    >>> header_stamp(restamped(bytes([0, 1, 0, 0]) + bytes(8) + b'xyz', 7, 9))
+    (7, 9)
+    """
+    return (raw[:STAMP_BYTES.start] + struct.pack(_stamp_format(raw), sec, nanosec)
+            + raw[STAMP_BYTES.stop:])
 
 
 def all_finite(values):

@@ -28,11 +28,12 @@ Parameters: see hubo_trajectory.settings.SPECS (validated on every change).
 from builtin_interfaces.msg import Duration as DurationMsg, Time as TimeMsg
 from hubo_interfaces.srv import PlayMotion
 from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import (PLAN_QOS, run_node, seconds_to_duration, SERVICE_QOS,
-                                        stream_executor, STREAM_QOS)
+from hubo_kinematics.ros_common import (PLAN_QOS, restamped, run_node, seconds_to_duration,
+                                        SERVICE_QOS, stream_executor, STREAM_QOS)
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterType, SetParametersResult)
 from rclpy.node import Node
+from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState as JointStateMsg
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -87,7 +88,8 @@ class TrajectoryNode(Node):
         self.plan_pub = self.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
         self.create_service(PlayMotion, '/hubo/play_motion', self._on_play_motion,
                             qos_profile=SERVICE_QOS)
-        self.player, self.body_msg = Player(len(self.model.joint_names)), None
+        # The looped part of a looping motion, serialized once, republished restamped.
+        self.player, self.body_raw = Player(len(self.model.joint_names)), None
         self.msg = JointStateMsg(name=list(self.model.joint_names))
         self.timer, self.grid, self.dropped = None, None, 0
         self._start_timer()
@@ -132,8 +134,8 @@ class TrajectoryNode(Node):
         dt = self.get_parameter('plan_dt').value
         self.player.start(plan, now.nanoseconds)
         self.plan_pub.publish(plan_message(plan, now.to_msg(), plan.tabulate(dt)))
-        self.body_msg = plan_message(plan, now.to_msg(), plan.tabulate(
-            dt, plan.loop_start)) if loop else None
+        self.body_raw = serialize_message(plan_message(plan, now.to_msg(), plan.tabulate(
+            dt, plan.loop_start))) if loop else None
         return True, (f'playing {motion} ({"loop, " if loop else ""}speed {speed:g}, '
                       f'{plan.duration:.3f} s, {len(plan.segments)} segments)'), plan.duration
 
@@ -173,9 +175,10 @@ class TrajectoryNode(Node):
                                    throttle_duration_sec=5.0)
         for stamp_ns in stamps:
             pass_start = self.player.new_pass(stamp_ns)
-            if pass_start is not None and self.body_msg is not None:
-                self.body_msg.header.stamp = _time_msg(pass_start)
-                self.plan_pub.publish(self.body_msg)
+            if pass_start is not None and self.body_raw is not None:
+                # The same bytes each pass but the stamp (hubo_dynamics relies on it to skip
+                # recomputing the plan's torques).
+                self.plan_pub.publish(restamped(self.body_raw, *divmod(pass_start, NS)))
             state = self.player.state_at(stamp_ns)
             self.msg.header.stamp = _time_msg(stamp_ns)
             self.msg.position = state.q.tolist()
