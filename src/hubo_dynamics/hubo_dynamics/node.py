@@ -19,12 +19,13 @@ from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.plan import Plan, PlanError
 from hubo_dynamics.rnea import LegDynamics, rnea_fast, rnea_robot
 from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import (duration_to_seconds, header_stamp, PLAN_QOS, restamped,
-                                        run_node, STAMP_BYTES, stream_executor, STREAM_QOS)
+from hubo_kinematics.ros_common import (duration_to_seconds, header_stamp,
+                                        joint_trajectory_bytes, PLAN_QOS, restamped, run_node,
+                                        STAMP_BYTES, stream_executor, STREAM_QOS)
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
-from rclpy.serialization import deserialize_message, serialize_message
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -204,7 +205,7 @@ class DynamicsNode(Node):
                                            time_from_start=pt.time_from_start)
                       for p, v, a, e, pt in zip(plan.positions, plan.velocities,
                                                 plan.accelerations, tau, msg.points)]
-        torque_raw = serialize_message(out)
+        torque_raw = joint_trajectory_bytes(out)
         self._plan_cache = (unstamped, plan, torque_raw)
         self._plan_pub.publish(torque_raw)
         self.get_logger().info(f'plan of {len(times)} points, {plan.duration:.3f} s: torques out')

@@ -183,7 +183,7 @@ def shell_lines(env_before, env_after):
     POSIX shell lines that turn ``env_before`` into ``env_after`` for :data:`VARIABLES`.
 
     >>> shell_lines({'ROS_STATIC_PEERS': 'a'}, {'HUBO_DDS': 'localhost'})
-    ['unset ROS_STATIC_PEERS', "export HUBO_DDS='localhost'"]
+    ['unset ROS_STATIC_PEERS', 'export HUBO_DDS=localhost']
     """
     import shlex
     lines = []

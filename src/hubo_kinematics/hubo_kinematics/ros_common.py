@@ -146,6 +146,55 @@ def restamped(raw, sec, nanosec):
             + raw[STAMP_BYTES.stop:])
 
 
+def _cdr_skip_doubles(raw, pos):
+    """Offset after a CDR sequence<float64> at ``pos`` (payload offsets: 0 after the header)."""
+    pos += -pos % 4
+    (count,) = struct.unpack_from('<I' if raw[1] & 1 else '>I', raw, 4 + pos)
+    pos += 4
+    if count:
+        pos += -pos % 8
+    return pos + 8 * count
+
+
+def _cdr_skip_string(raw, pos):
+    pos += -pos % 4
+    (length,) = struct.unpack_from('<I' if raw[1] & 1 else '>I', raw, 4 + pos)
+    return pos + 4 + length
+
+
+def joint_trajectory_bytes(msg):
+    """
+    Serialize a trajectory_msgs/JointTrajectory exactly (CDR): what ``publish(msg)`` would send.
+
+    rclpy's ``serialize_message`` returns rmw_fastrtps's *estimated* size here: 16 bytes of
+    garbage per point more than the message, which readers that check the size (rosbags) refuse.
+    The message's own size is found by walking its CDR (XCDR1: doubles aligned to 8 bytes).
+
+    >>> from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+    >>> msg = JointTrajectory(joint_names=['a'], points=[JointTrajectoryPoint(positions=[1.0])])
+    >>> len(joint_trajectory_bytes(msg))   # 4 + 8 + 8 + 12 + 4 + (4 + 4 + 8 + 12 + 8)
+    72
+    """
+    from rclpy.serialization import serialize_message
+    raw = serialize_message(msg)
+    order = '<I' if raw[1] & 1 else '>I'
+    pos = _cdr_skip_string(raw, 8)                       # stamp, frame_id
+    pos += -pos % 4
+    (names,) = struct.unpack_from(order, raw, 4 + pos)
+    pos += 4
+    for _ in range(names):
+        pos = _cdr_skip_string(raw, pos)
+    pos += -pos % 4
+    (points,) = struct.unpack_from(order, raw, 4 + pos)
+    pos += 4
+    for _ in range(points):
+        for _ in range(4):                               # positions ... effort
+            pos = _cdr_skip_doubles(raw, pos)
+        pos += -pos % 4
+        pos += 8                                         # time_from_start
+    return raw[:4 + pos]
+
+
 def all_finite(values):
     """Return True when every value of the sequence is a finite float."""
     return bool(np.all(np.isfinite(np.asarray(values, dtype=float))))

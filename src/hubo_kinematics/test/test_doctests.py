@@ -5,7 +5,8 @@ import importlib
 
 import pytest
 
-MODULES = ['frames', 'ik', 'kinematics', 'model', 'scalar', 'shutdown', 'workspace']
+MODULES = ['dds', 'frames', 'ik', 'kinematics', 'model', 'ros_common', 'scalar', 'shutdown',
+           'workspace']
 
 
 @pytest.mark.parametrize('name', MODULES)

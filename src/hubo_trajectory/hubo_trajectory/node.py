@@ -28,12 +28,12 @@ Parameters: see hubo_trajectory.settings.SPECS (validated on every change).
 from builtin_interfaces.msg import Duration as DurationMsg, Time as TimeMsg
 from hubo_interfaces.srv import PlayMotion
 from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import (PLAN_QOS, restamped, run_node, seconds_to_duration,
-                                        SERVICE_QOS, stream_executor, STREAM_QOS)
+from hubo_kinematics.ros_common import (joint_trajectory_bytes, PLAN_QOS, restamped, run_node,
+                                        seconds_to_duration, SERVICE_QOS, stream_executor,
+                                        STREAM_QOS)
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterType, SetParametersResult)
 from rclpy.node import Node
-from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState as JointStateMsg
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -134,7 +134,7 @@ class TrajectoryNode(Node):
         dt = self.get_parameter('plan_dt').value
         self.player.start(plan, now.nanoseconds)
         self.plan_pub.publish(plan_message(plan, now.to_msg(), plan.tabulate(dt)))
-        self.body_raw = serialize_message(plan_message(plan, now.to_msg(), plan.tabulate(
+        self.body_raw = joint_trajectory_bytes(plan_message(plan, now.to_msg(), plan.tabulate(
             dt, plan.loop_start))) if loop else None
         return True, (f'playing {motion} ({"loop, " if loop else ""}speed {speed:g}, '
                       f'{plan.duration:.3f} s, {len(plan.segments)} segments)'), plan.duration
