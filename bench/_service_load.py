@@ -26,7 +26,8 @@ std_srvs/Trigger service and the replayed FK and IK answers of ``bench/_floor_se
 floor of rclpy and of these message types), and the node's /hubo/compute_fk and /hubo/solve_ik
 for the README's requests (:func:`single_requests`). The same client code for all: an
 EventsExecutor spun until the call's future completes (hubo_kinematics.ros_common
-.wait_for_future, as the ``hubo`` CLI does).
+.wait_for_future, as the ``hubo`` CLI does), or a SingleThreadedExecutor in ``spin_once``
+slices (:data:`SINGLE_CLIENTS`).
 """
 
 import multiprocessing
@@ -83,7 +84,13 @@ def _answer_values(response):
             tuple(tuple(pt.positions) for pt in response.path.points))
 
 
-def _single_client(domain_id, calls, warmup, timeout, queue):
+# Client executors of the single-client comparison: rclpy's EventsExecutor spun until the
+# future completes (what the ``hubo`` CLI does), or a SingleThreadedExecutor spun in
+# ``spin_once`` slices (what most rclpy clients do, and the issue's measurement did).
+SINGLE_CLIENTS = ('events', 'spin_once')
+
+
+def _single_client(domain_id, calls, warmup, timeout, queue, client_kind='events'):
     """Body of the single client process: every service of SINGLE_SERVICES, round robin."""
     from hubo_interfaces.srv import ComputeFK, SolveIK
     from hubo_kinematics.ros_common import client_executor, SERVICE_QOS, wait_for_future
@@ -100,7 +107,11 @@ def _single_client(domain_id, calls, warmup, timeout, queue):
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
     node = rclpy.create_node('single_client', context=context)
-    executor = client_executor(context)
+    if client_kind == 'events':
+        executor = client_executor(context)
+    else:
+        from rclpy.executors import SingleThreadedExecutor
+        executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
     try:
         clients = {name: node.create_client(types[kind], service, qos_profile=SERVICE_QOS)
@@ -138,9 +149,12 @@ def _single_client(domain_id, calls, warmup, timeout, queue):
     queue.put({'latency': latency, 'errors': errors})
 
 
-def single_client_round_trips(calls, domain_id=None, timeout=10.0, warmup=100):
+def single_client_round_trips(calls, domain_id=None, timeout=10.0, warmup=100,
+                              client_kind='events'):
     """
     Round trips [s] of one client, one call at a time, to every service of SINGLE_SERVICES.
+
+    ``client_kind``: one of :data:`SINGLE_CLIENTS`, the client's executor.
 
     ``calls`` measured calls per service after ``warmup`` unmeasured rounds, round robin (so a
     drift of the machine's speed hits every service alike). The services must be up: the
@@ -152,7 +166,7 @@ def single_client_round_trips(calls, domain_id=None, timeout=10.0, warmup=100):
     ctx = multiprocessing.get_context('spawn')
     queue = ctx.Queue()
     proc = ctx.Process(target=_single_client, daemon=True,
-                       args=(domain_id, calls, warmup, timeout, queue))
+                       args=(domain_id, calls, warmup, timeout, queue, client_kind))
     proc.start()
     try:
         return queue.get(timeout=120.0 + (calls + warmup) * len(SINGLE_SERVICES) * 0.05)
