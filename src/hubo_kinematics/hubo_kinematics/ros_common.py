@@ -239,6 +239,32 @@ class _Spinner:
             self.guard = None
 
 
+# [s] A stopping node waits at most this long, in all, for its readers to acknowledge what it
+# published (a reader that died without unmatching would otherwise hold the stop up).
+DELIVERY_TIMEOUT_S = 0.5
+
+
+def deliver_last_samples(node, timeout=DELIVERY_TIMEOUT_S):
+    """
+    Wait until every reliable reader has acknowledged what ``node``'s publishers sent.
+
+    A reliable writer repairs lost samples only while it exists: destroyed right after its last
+    publish, it can leave a sample with one reader and not another (a CI run found the last 3
+    /joint_states samples of a stopping suite in a separate subscriber but not in the bag).
+    Returns whether all were acknowledged within ``timeout`` [s].
+    """
+    from rclpy.duration import Duration
+    deadline = time.monotonic() + timeout
+    acked = True
+    for publisher in list(node.publishers):
+        left = max(0.0, deadline - time.monotonic())
+        try:
+            acked = publisher.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and acked
+        except Exception:  # noqa: B902 - best effort publishers, a context already shut down
+            pass
+    return acked
+
+
 def spin_until_shutdown(node, executor=None):
     """
     Spin ``node`` until a stop is requested, then destroy it and shut rclpy down, in that order.
@@ -276,6 +302,7 @@ def spin_until_shutdown(node, executor=None):
         spinner.close()
         executor.remove_node(node)
         executor.shutdown()       # the EventsExecutor drops its callbacks while they are valid
+        deliver_last_samples(node)
         node.destroy_node()
         if context is rclpy.get_default_context():
             rclpy.try_shutdown()        # which also lets a later rclpy.init start afresh
