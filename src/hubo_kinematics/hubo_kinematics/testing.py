@@ -121,6 +121,28 @@ def node_process(module, ros_args=(), extra_env=None, stop_timeout=10.0):
         proc.output = out
 
 
+def signal_while_running(module, signum, step, ready, ros_args=(), delay=0.0,
+                         ready_timeout=30.0, stop_timeout=15.0):
+    """
+    Send ``signum`` to ``python -m module`` while it works; return the Popen once it exited.
+
+    ``step()`` drives the test's side (spin, feed, call) throughout: until ``ready()`` (at most
+    ``ready_timeout`` [s]; AssertionError otherwise), ``delay`` [s] more (to stop at different
+    moments), and after the signal until the process exits (at most ``stop_timeout`` [s]). The
+    result's ``stopped_code`` is its exit code (None: it did not exit in time), ``output`` what
+    it printed.
+    """
+    with node_process(module, ros_args=ros_args) as proc:
+        assert wait_for(ready, ready_timeout, step), f'{module} never got ready'
+        wait_for(lambda: False, delay, step)
+        proc.send_signal(signum)
+        deadline = time.monotonic() + stop_timeout
+        while proc.poll() is None and time.monotonic() < deadline:
+            step()                        # the node's inputs and outputs go on meanwhile
+        proc.stopped_code = proc.poll()
+    return proc
+
+
 def wait_for(predicate, timeout, spin=None, period=0.05):
     """Poll ``predicate`` (after ``spin()``, if given) until true or ``timeout`` [s] passed."""
     deadline = time.monotonic() + timeout

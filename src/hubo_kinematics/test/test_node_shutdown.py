@@ -19,12 +19,13 @@ from geometry_msgs.msg import PointStamped
 from hubo_interfaces.srv import ComputeFK, SolveIK
 from hubo_kinematics.ros_common import SERVICE_QOS
 from hubo_kinematics.shutdown import unclean_lines
-from hubo_kinematics.testing import child_env, client_node, node_process, wait_for
+from hubo_kinematics.testing import child_env, client_node, signal_while_running
 import pytest
 
 REPEATS = 3
 STOP_TIMEOUT_S = 15.0
 IN_FLIGHT = 4
+RESEND_S = 1.0        # [s] a request unanswered this long is withdrawn and sent again
 
 
 @pytest.fixture(scope='module')
@@ -51,31 +52,36 @@ def test_a_signal_while_serving_stops_the_node_cleanly(ros, signum, repeat):
     pending, answered = [], []
 
     def call():
-        for future in [f for f in pending if f.done()]:
-            pending.remove(future)
-            answered.append(future.result().success)
+        if not all(c.service_is_ready() for c in clients):   # not before both are matched
+            executor.spin_once(timeout_sec=0.05)
+            return
+        now = time.monotonic()
+        for entry in list(pending):
+            client, future, sent = entry
+            if future.done():
+                pending.remove(entry)
+                answered.append(future.result().success)
+            elif now - sent > RESEND_S:
+                # "Ready" is this side's view: the first answers can be lost while the node's
+                # reply writer has not matched this client yet. Asked again, not counted.
+                client.remove_pending_request(future)
+                pending.remove(entry)
         while len(pending) < IN_FLIGHT:
-            pending.append(clients[len(answered) % 2].call_async(reqs[len(answered) % 2]))
+            k = len(answered) % 2
+            pending.append((clients[k], clients[k].call_async(reqs[k]), now))
         executor.spin_once(timeout_sec=0.005)
 
     try:
-        with node_process('hubo_kinematics.node') as proc:
-            assert wait_for(lambda: all(c.service_is_ready() for c in clients), 30.0,
-                            lambda: executor.spin_once(timeout_sec=0.05))
-            assert wait_for(lambda: len(answered) > 100, 30.0, call), 'no answers'
-            wait_for(lambda: False, 0.05 * repeat, call)       # stop at different moments
-            proc.send_signal(signum)
-            deadline = time.monotonic() + STOP_TIMEOUT_S
-            while proc.poll() is None and time.monotonic() < deadline:
-                call()
-            code = proc.poll()
+        proc = signal_while_running('hubo_kinematics.node', signum, call,
+                                    lambda: len(answered) > 100,
+                                    delay=0.05 * repeat, stop_timeout=STOP_TIMEOUT_S)
     finally:
+        for client, future, _ in pending:
+            client.remove_pending_request(future)
         for client in clients:
-            for future in pending:
-                client.remove_pending_request(future)
             node.destroy_client(client)
     assert all(answered)
-    assert code == 0, proc.output
+    assert proc.stopped_code == 0, proc.output
     assert unclean_lines(proc.output) == [], proc.output
 
 

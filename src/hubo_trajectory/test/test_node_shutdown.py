@@ -14,7 +14,8 @@ import time
 
 from hubo_kinematics.ros_common import STREAM_QOS
 from hubo_kinematics.shutdown import unclean_lines
-from hubo_kinematics.testing import client_node, node_process, wait_for
+from hubo_kinematics.testing import (client_node, node_process, signal_while_running,
+                                     wait_for)
 import pytest
 from sensor_msgs.msg import JointState
 
@@ -36,18 +37,12 @@ def test_a_signal_while_streaming_stops_the_node_cleanly(ros, signum, repeat):
     sub = node.create_subscription(JointState, '/joint_states', got.append, STREAM_QOS)
     spin = lambda: executor.spin_once(timeout_sec=0.01)  # noqa: E731
     try:
-        with node_process('hubo_trajectory.node',
-                          ros_args=['-p', 'rate:=1000.0', '-p', 'initial_motion:=walk']) as proc:
-            assert wait_for(lambda: len(got) > 200, 30.0, spin), 'no /joint_states'
-            wait_for(lambda: False, 0.1 * repeat, spin)       # stop at different moments
-            proc.send_signal(signum)
-            deadline = time.monotonic() + STOP_TIMEOUT_S
-            while proc.poll() is None and time.monotonic() < deadline:
-                spin()                                        # keep receiving meanwhile
-            code = proc.poll()
+        proc = signal_while_running('hubo_trajectory.node', signum, spin, lambda: len(got) > 200,
+                                    ros_args=['-p', 'rate:=1000.0', '-p', 'initial_motion:=walk'],
+                                    delay=0.1 * repeat, stop_timeout=STOP_TIMEOUT_S)
     finally:
         node.destroy_subscription(sub)
-    assert code == 0, proc.output
+    assert proc.stopped_code == 0, proc.output
     assert unclean_lines(proc.output) == [], proc.output
 
 

@@ -11,12 +11,11 @@ tried REPEATS times.
 """
 
 import signal
-import time
 
 from hubo_kinematics.model import load_model
 from hubo_kinematics.ros_common import STREAM_QOS
 from hubo_kinematics.shutdown import unclean_lines
-from hubo_kinematics.testing import client_node, node_process, wait_for
+from hubo_kinematics.testing import client_node, signal_while_running
 import pytest
 from sensor_msgs.msg import JointState
 
@@ -47,17 +46,12 @@ def test_a_signal_while_streaming_stops_the_node_cleanly(ros, signum, repeat):
         executor.spin_once(timeout_sec=PERIOD_S)
 
     try:
-        with node_process('hubo_vibration.node', ros_args=['-p', 'publish_rate:=1000.0']) as proc:
-            assert wait_for(lambda: len(states) > 200, 30.0, feed), 'no /hubo/vibration/state'
-            wait_for(lambda: False, 0.1 * repeat, feed)       # stop at different moments
-            proc.send_signal(signum)
-            deadline = time.monotonic() + STOP_TIMEOUT_S
-            while proc.poll() is None and time.monotonic() < deadline:
-                feed()
-            code = proc.poll()
+        proc = signal_while_running('hubo_vibration.node', signum, feed, lambda: len(states) > 200,
+                                    ros_args=['-p', 'publish_rate:=1000.0'], delay=0.1 * repeat,
+                                    stop_timeout=STOP_TIMEOUT_S)
     finally:
         node.destroy_publisher(pub)
         node.destroy_subscription(sub)
-    assert code == 0, proc.output
+    assert proc.stopped_code == 0, proc.output
     assert unclean_lines(proc.output) == [], proc.output
     assert 'loop stats: steps=' in proc.output, proc.output
