@@ -45,8 +45,12 @@ FK_PERIOD_S = 0.05
 FK_TIMEOUT_S = 1.0
 # [s] A restart window opens this long before the kill: a writer SIGKILLed during publish()
 # may have handed its last sample to one reader and not to the other (once in 100 kills of a
-# bare 200 Hz publisher read by two subscribers; in the suite once, in a CI run).
-IN_FLIGHT_S = 0.05
+# bare 200 Hz publisher read by two subscribers; in the suite once, in a CI run). Over UDP (the
+# suite's loopback profile) a datagram can also be dropped into a busy reader's full socket; the
+# writer repairs it after its next heartbeat, which a writer killed first cannot do: a CI run on
+# a loaded machine (system tests 8.8 min instead of 5.5) had 0.26-0.3 s of vibration samples
+# before the vibration node's kill in the separate subscriber only.
+IN_FLIGHT_S = 0.5
 # [s] The killed node may still publish this long after the harness took the kill time (a
 # message stamped 17 ms after it was seen); its successor starts after the supervisor's first
 # back-off (0.1 s), so output stamped later than this is the successor's.
