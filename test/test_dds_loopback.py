@@ -15,6 +15,7 @@ System tests of the suite's DDS configuration (``hubo_kinematics.dds``, its loop
 import json
 import os
 from pathlib import Path
+import signal
 import subprocess
 import sys
 import time
@@ -95,18 +96,21 @@ def test_a_recorded_walk_sends_nothing_outside_loopback(namespaces, tmp_path, ca
     env = dict(dds.environment(child_env('hubo_bringup.main')), ROS_DOMAIN_ID=str(domain_id))
     bag = tmp_path / 'bag'
     before = _counters(namespaces)
-    suite = Process(namespaces.a, ['-m', 'hubo_bringup.main', '--motion', 'walk', '--once',
+    # The walk loops until the client is done (a stock client's discovery takes 0.5-2.5 s here:
+    # a single pass could end before it has listened), then SIGINT stops the suite.
+    suite = Process(namespaces.a, ['-m', 'hubo_bringup.main', '--motion', 'walk',
                                    '--record', str(bag), '--disturbance', '0.05'], env)
     try:
         suite.wait_line('playing walk:', 60.0)
         # A stock ROS 2 client joins the suite during the walk, in the same namespace.
         result, text = _client(namespaces.a, _stock_env('LOCALHOST', domain_id), host=suite)
+        suite.proc.send_signal(signal.SIGINT)
         code, output = suite.wait_done(WALK_TIMEOUT_S)
     finally:
         suite.stop()
     after = _counters(namespaces)
     assert code == 0, suite.tail(40)
-    assert 'done playing' in output, suite.tail(40)
+    assert 'stopped in' in output, suite.tail(40)
     _assert_client_used_the_suite(result, text)
     assert after == before, f'veth packets (tx, rx of A, tx, rx of B): {before} -> {after}'
     topics, _, _ = bag_summary(bag)
