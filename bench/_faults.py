@@ -27,17 +27,19 @@ import struct
 import threading
 import time
 
-from hubo_kinematics.testing import EntryScriptRun
+from hubo_bringup.testing import EntryScriptRun
+from hubo_description import registry
 
-STREAMS = ('/joint_states', '/hubo/joint_torques', '/hubo/vibration/state',
-           '/hubo/vibration/open_loop')
+STREAMS = (registry.JOINT_STATES, registry.JOINT_TORQUES, registry.VIBRATION_STATE,
+           registry.VIBRATION_OPEN_LOOP)
 # The stream that shows a node working again after its restart (kinematics: an FK answer).
-NODE_OUTPUT = {'hubo_kinematics': '/hubo/compute_fk', 'hubo_trajectory': '/joint_states',
-               'hubo_dynamics': '/hubo/joint_torques', 'hubo_vibration': '/hubo/vibration/state'}
+NODE_OUTPUT = {'hubo_kinematics': registry.COMPUTE_FK, 'hubo_trajectory': registry.JOINT_STATES,
+               'hubo_dynamics': registry.JOINT_TORQUES, 'hubo_vibration': registry.VIBRATION_STATE}
 # Streams a node's death interrupts (the trajectory node feeds the dynamics node).
-INTERRUPTS = {'hubo_kinematics': (), 'hubo_trajectory': ('/joint_states', '/hubo/joint_torques'),
-              'hubo_dynamics': ('/hubo/joint_torques',),
-              'hubo_vibration': ('/hubo/vibration/state', '/hubo/vibration/open_loop')}
+INTERRUPTS = {'hubo_kinematics': (),
+              'hubo_trajectory': (registry.JOINT_STATES, registry.JOINT_TORQUES),
+              'hubo_dynamics': (registry.JOINT_TORQUES,),
+              'hubo_vibration': (registry.VIBRATION_STATE, registry.VIBRATION_OPEN_LOOP)}
 VICTIMS = tuple(NODE_OUTPUT)
 RESTART_GOAL_S = 2.0
 STALL_GAP_S = 0.1      # [s] a longer gap in a 100-200 Hz stream is reported
@@ -64,7 +66,7 @@ def header_stamp_ns(raw):
     >>> header_stamp_ns(bytes([0, 1, 0, 0]) + struct.pack('<iI', 2, 5))
     2000000005
     """
-    from hubo_kinematics.ros_common import header_stamp
+    from hubo_common.ros import header_stamp
     sec, nsec = header_stamp(raw)
     return sec * 1_000_000_000 + nsec
 
@@ -94,10 +96,10 @@ class Watcher:
         self.fk_answers = []        # receive times [ns] of successful FK answers
         self._fk_pending = []       # (future, monotonic send time [s])
         if fk:
+            from hubo_common.ros import SERVICE_QOS
             from hubo_interfaces.srv import ComputeFK
-            from hubo_kinematics.ros_common import SERVICE_QOS
             self._fk_req = ComputeFK.Request(leg='left', joint_positions=[0.0] * 6)
-            self._fk = self.node.create_client(ComputeFK, '/hubo/compute_fk',
+            self._fk = self.node.create_client(ComputeFK, registry.COMPUTE_FK,
                                                qos_profile=SERVICE_QOS)
             self.node.create_timer(FK_PERIOD_S, self._probe_fk)
         from rclpy.experimental import EventsExecutor
@@ -144,7 +146,7 @@ class Watcher:
 
     def times(self, topic):
         """Receive times [s] of ``topic`` (a stream, or '/hubo/compute_fk' for FK answers)."""
-        if topic == '/hubo/compute_fk':
+        if topic == registry.COMPUTE_FK:
             return [t * 1e-9 for t in list(self.fk_answers)]
         return [r * 1e-9 for r, _ in list(self.received[topic])]
 
@@ -309,7 +311,7 @@ def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_
                              str(domain_id), *bringup_args)
         if run.wait_for(r'playing walk:', ready_timeout) is None:
             raise RuntimeError(f'the suite never played the walk:\n{run.text}')
-        if _wait_output(watcher, '/hubo/compute_fk', time.time() - 1.0, 10.0) is None:
+        if _wait_output(watcher, registry.COMPUTE_FK, time.time() - 1.0, 10.0) is None:
             raise RuntimeError('no FK answer before the kills')
         time.sleep(settle)
         for name in victims:

@@ -15,15 +15,14 @@ the answer converted and sent, the client converting it back). Usage (the bench 
 ``python -m _floor_server`` with ``bench/`` and the source tree on PYTHONPATH.
 """
 
+from _service_load import REPLAY_FK, REPLAY_IK, single_requests, TRIVIAL  # noqa: I100
+from hubo_common.ros import run_node, SERVICE_QOS
+from hubo_description.model import load_model
 from hubo_interfaces.srv import ComputeFK, SolveIK
-from hubo_kinematics.model import load_model
 from hubo_kinematics.node import fk_answer, frame_transforms, ik_answer, PARAMETERS
-from hubo_kinematics.ros_common import run_node, SERVICE_QOS
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
-
-from _service_load import REPLAY_FK, REPLAY_IK, single_requests, TRIVIAL  # noqa: I100
 
 
 class FloorNode(Node):

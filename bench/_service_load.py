@@ -17,7 +17,7 @@ node's defaults) solves them, so a correct node answers every one with success.
 
 Checks (:func:`check`): every call answered; FK answers equal the core
 (hubo_kinematics.kinematics.forward_kinematics and position_jacobian, moved to the frame by
-hubo_kinematics.frames) within :data:`FK_TOL`; every IK answer has success, 6 in-limit values,
+hubo_description.frames) within :data:`FK_TOL`; every IK answer has success, 6 in-limit values,
 and the core FK of the answer is within the IK tolerance (ik.DEFAULT_TOL) of the target.
 
 Single-client comparison (:func:`single_client_round_trips`, ``bench/load_services --single``):
@@ -25,7 +25,7 @@ one client process, one call at a time, round robin over :data:`SINGLE_SERVICES`
 std_srvs/Trigger service and the replayed FK and IK answers of ``bench/_floor_server.py`` (the
 floor of rclpy and of these message types), and the node's /hubo/compute_fk and /hubo/solve_ik
 for the README's requests (:func:`single_requests`). The same client code for all: an
-EventsExecutor spun until the call's future completes (hubo_kinematics.ros_common
+EventsExecutor spun until the call's future completes (hubo_common.ros
 .wait_for_future, as the ``hubo`` CLI does), or a SingleThreadedExecutor in ``spin_once``
 slices (:data:`SINGLE_CLIENTS`).
 """
@@ -34,11 +34,12 @@ import multiprocessing
 import os
 import time
 
+from hubo_description import registry
 import numpy as np
 
 FK, IK = 0, 1
 KIND_NAMES = {FK: 'compute_fk', IK: 'solve_ik'}
-LEGS = ('left', 'right')
+LEGS = registry.LEGS
 FRAMES = ('dh_base', 'base_link')
 ANSWERED, REFUSED, LOST = 0, 1, 2     # status per call: success, success=false, no answer
 FK_TOL = 1e-12       # [m] and [m/rad]: node FK vs core (same math, different rounding)
@@ -54,8 +55,8 @@ TRIVIAL = '/bench/trivial'
 REPLAY_FK, REPLAY_IK = '/bench/replay/compute_fk', '/bench/replay/solve_ik'
 SINGLE_SERVICES = (('trivial', 'Trigger', TRIVIAL), ('replay compute_fk', 'ComputeFK', REPLAY_FK),
                    ('replay solve_ik', 'SolveIK', REPLAY_IK),
-                   ('compute_fk', 'ComputeFK', '/hubo/compute_fk'),
-                   ('solve_ik', 'SolveIK', '/hubo/solve_ik'))
+                   ('compute_fk', 'ComputeFK', registry.COMPUTE_FK),
+                   ('solve_ik', 'SolveIK', registry.SOLVE_IK))
 
 
 def single_requests():
@@ -92,8 +93,9 @@ SINGLE_CLIENTS = ('events', 'spin_once')
 
 def _single_client(domain_id, calls, warmup, timeout, queue, client_kind='events'):
     """Body of the single client process: every service of SINGLE_SERVICES, round robin."""
+    from hubo_common.ros import SERVICE_QOS
+    from hubo_common.services import client_executor, wait_for_future
     from hubo_interfaces.srv import ComputeFK, SolveIK
-    from hubo_kinematics.ros_common import client_executor, SERVICE_QOS, wait_for_future
     import rclpy
     from rclpy.context import Context
     from std_srvs.srv import Trigger
@@ -187,10 +189,11 @@ def make_requests(n_calls, rng_seed=0, ik_fraction=0.5):
     data is q (6) [rad] for FK, and the target (3) [m] in the request frame (then 3 zeros) for IK.
     IK targets the core does not solve are replaced by others (there are very few).
     """
-    from hubo_kinematics import frames, ik
+    from hubo_description import frames
+    from hubo_description.model import load_model
+    from hubo_kinematics import ik
     from hubo_kinematics.exceptions import KinematicsError
     from hubo_kinematics.kinematics import foot_position
-    from hubo_kinematics.model import load_model
     from hubo_kinematics.workspace import sample_joint_space
 
     model = load_model()
@@ -247,8 +250,8 @@ def _client(index, requests, domain_id, timeout, window, barrier, queue):
         depth = int(os.environ.get('HUBO_LOAD_CLIENT_DEPTH', CLIENT_DEPTH))   # 0: rclpy's
         kw = {'qos_profile': QoSProfile(depth=depth, reliability=ReliabilityPolicy.RELIABLE,
                                         history=HistoryPolicy.KEEP_LAST)} if depth else {}
-        clients = {FK: node.create_client(ComputeFK, '/hubo/compute_fk', **kw),
-                   IK: node.create_client(SolveIK, '/hubo/solve_ik', **kw)}
+        clients = {FK: node.create_client(ComputeFK, registry.COMPUTE_FK, **kw),
+                   IK: node.create_client(SolveIK, registry.SOLVE_IK, **kw)}
         for client in clients.values():
             if not client.wait_for_service(timeout_sec=30.0):
                 raise RuntimeError(f'client {index}: service {client.srv_name} not found')
@@ -366,9 +369,10 @@ def check(requests, result):
     Keys: calls, answered, refused, lost, wrong (answered but not equal to the core), and per
     kind the same; failures: list of (index, text).
     """
-    from hubo_kinematics import frames, ik
+    from hubo_description import frames
+    from hubo_description.model import load_model
+    from hubo_kinematics import ik
     from hubo_kinematics.kinematics import foot_position, forward_kinematics, position_jacobian
-    from hubo_kinematics.model import load_model
 
     model = load_model()
     kind, status, answer = requests['kind'], result['status'], result['answer']

@@ -20,9 +20,9 @@ fi
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-37}"
 export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
 # Network rule: DDS stays on loopback. The suite's Fast DDS profile (one UDPv4 transport on
-# 127.0.0.1, unicast discovery, no shared memory; src/hubo_kinematics/hubo_kinematics/dds.py
+# 127.0.0.1, unicast discovery, no shared memory; src/hubo_common/hubo_common/dds.py
 # says why), or the stock ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST with HUBO_DDS=localhost.
-eval "$(python3 "$_hubo_ws/src/hubo_kinematics/hubo_kinematics/dds.py")" || {
+eval "$(python3 "$_hubo_ws/src/hubo_common/hubo_common/dds.py")" || {
   echo "env.sh: could not set the DDS environment; using LOCALHOST discovery" >&2
   export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST; unset FASTRTPS_DEFAULT_PROFILES_FILE; }
 export PYTHONUNBUFFERED=1

@@ -20,7 +20,7 @@ for _path in reversed(SRC_DIRS):
 os.environ['PYTHONPATH'] = os.pathsep.join(dict.fromkeys(
     SRC_DIRS + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
 
-from hubo_kinematics.testing import isolate_ros_domain  # noqa: E402 - after the path set-up
+from hubo_common.testing import isolate_ros_domain  # noqa: E402 - after the path set-up
 
 isolate_ros_domain(16)
 

@@ -15,6 +15,8 @@ import math
 import sys
 import time
 
+from hubo_description import registry
+
 # Foot-tip target [m] in base_link for the right leg (x forward, y left, z up): reachable.
 IK_TARGET = (0.05, -0.125, -1.2)
 
@@ -39,10 +41,10 @@ def main():
                         help='motion to start (looping) before listening; "" starts none')
     args = parser.parse_args()
 
+    from hubo_common.ros import STREAM_QOS
+    from hubo_interfaces.srv import ComputeFK, PlayMotion, SolveIK
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from hubo_interfaces.srv import ComputeFK, PlayMotion, SolveIK
-    from hubo_kinematics.ros_common import STREAM_QOS
     from sensor_msgs.msg import JointState
 
     rclpy.init()
@@ -55,9 +57,9 @@ def main():
     states, torques = {}, []
     t0 = time.monotonic()
     try:
-        ik = node.create_client(SolveIK, '/hubo/solve_ik')
-        fk = node.create_client(ComputeFK, '/hubo/compute_fk')
-        play = node.create_client(PlayMotion, '/hubo/play_motion')
+        ik = node.create_client(SolveIK, registry.SOLVE_IK)
+        fk = node.create_client(ComputeFK, registry.COMPUTE_FK)
+        play = node.create_client(PlayMotion, registry.PLAY_MOTION)
         for name, client in (('solve_ik', ik), ('compute_fk', fk), ('play_motion', play)):
             ready = client.wait_for_service(timeout_sec=args.timeout)
             out[f'{name}_found_s'] = round(time.monotonic() - t0, 3) if ready else None
@@ -79,9 +81,9 @@ def main():
                     out['fk_distance'] = math.dist((q.x, q.y, q.z), IK_TARGET)
 
         node.create_subscription(
-            JointState, '/joint_states',
+            JointState, registry.JOINT_STATES,
             lambda msg: states.__setitem__(stamp_ns(msg), list(msg.position)), STREAM_QOS)
-        node.create_subscription(JointState, '/hubo/joint_torques', torques.append, STREAM_QOS)
+        node.create_subscription(JointState, registry.JOINT_TORQUES, torques.append, STREAM_QOS)
         if args.play and out['play_motion_found_s'] is not None:
             answer = call(executor, play, PlayMotion.Request(motion=args.play, loop=True,
                                                              speed=1.0), 10.0)

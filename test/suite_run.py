@@ -1,6 +1,6 @@
 """Helpers of the system tests: domains, node modules present, node output drained, stop.
 
-The entry-script runner is :class:`hubo_kinematics.testing.EntryScriptRun`.
+The entry-script runner is :class:`hubo_common.testing.EntryScriptRun`.
 """
 
 import contextlib

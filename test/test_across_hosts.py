@@ -9,7 +9,7 @@ limited to the peer: ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` (Fast DDS: no m
 discovery to 127.0.0.1 only) plus ``ROS_STATIC_PEERS=<the other namespace's address>``; the
 SUBNET variant (multicast, confined to the veth) runs too, and so does the suite's own DDS
 configuration (``profile``: host A through ``hubo-bringup --static-peers``, host B's processes
-with ``python -m hubo_kinematics.dds --static-peers``; under its ``SYSTEM_DEFAULT`` range rmw
+with ``python -m hubo_common.dds --static-peers``; under its ``SYSTEM_DEFAULT`` range rmw
 ignores ROS_STATIC_PEERS, so the peer goes into a derived profile). Checked: the client in B finds
 ``/hubo/solve_ik`` and ``/hubo/compute_fk`` served in A and gets a correct answer (FK of the IK
 answer equals the target); the dynamics node in A receives B's ``/joint_states`` and its
@@ -57,12 +57,12 @@ def _env(peer, discovery_range, ns=None):
 
     ``discovery_range`` 'LOCALHOST' or 'SUBNET': ROS 2's stock settings with
     ``ROS_STATIC_PEERS``. 'profile': the suite's loopback profile with the peer added, as a user
-    on that host gets it (``python -m hubo_kinematics.dds --static-peers PEER`` run inside
+    on that host gets it (``python -m hubo_common.dds --static-peers PEER`` run inside
     ``ns``, so the local address facing the peer is the namespace's own).
     """
-    from hubo_kinematics import dds
-    from hubo_kinematics.testing import child_env
-    env = child_env('hubo_kinematics.testing')
+    from hubo_common import dds
+    from hubo_common.testing import child_env
+    env = child_env('hubo_common.testing')
     for key in dds.VARIABLES:
         env.pop(key, None)
     env.update({'ROS_DOMAIN_ID': os.environ['ROS_DOMAIN_ID'],
@@ -70,7 +70,7 @@ def _env(peer, discovery_range, ns=None):
     if discovery_range != 'profile':
         env.update({'ROS_AUTOMATIC_DISCOVERY_RANGE': discovery_range, 'ROS_STATIC_PEERS': peer})
         return env
-    out = subprocess.run(['ip', 'netns', 'exec', ns, sys.executable, '-m', 'hubo_kinematics.dds',
+    out = subprocess.run(['ip', 'netns', 'exec', ns, sys.executable, '-m', 'hubo_common.dds',
                           '--static-peers', peer], env=env, capture_output=True, text=True,
                          timeout=30, check=True).stdout
     for line in out.splitlines():
@@ -83,7 +83,7 @@ def _env(peer, discovery_range, ns=None):
 @pytest.fixture(scope='module')
 def domain():
     """Domain 28 for the processes in the namespaces; the environment is restored after."""
-    from hubo_kinematics.testing import private_ros_domain
+    from hubo_common.testing import private_ros_domain
     reason = skip_reason()
     if reason:
         pytest.skip(reason)

@@ -22,6 +22,7 @@ import os
 import signal
 import time
 
+from hubo_description import registry
 from hypothesis import given, HealthCheck, Phase, settings, strategies as st
 import pytest
 from suite_run import drain, stop
@@ -81,8 +82,8 @@ def _mix(valid, bad):
     return st.one_of(*branches)
 
 
-LEGS, FRAMES, METHODS = ('left', 'right'), ('', 'base_link', 'dh_base'), ('', 'paper')
-MOTIONS, AXES, KINDS = ('stand', 'swing', 'kick', 'walk'), ('', 'roll', 'pitch'), \
+LEGS, FRAMES, METHODS = registry.LEGS, ('', 'base_link', 'dh_base'), ('', 'paper')
+MOTIONS, AXES, KINDS = registry.MOTIONS, ('', 'roll', 'pitch'), \
     ('angle', 'impulse')
 # Joint angles [rad] inside both legs' limits (the knee's lower limit is 0).
 joint_vector = st.tuples(*(st.floats(lo, hi) for lo, hi in (
@@ -158,7 +159,7 @@ class Suite:
 
 def start(stack, module, **kwargs):
     """node_process(module) in ``stack``, its output drained, stopped by :func:`stop` first."""
-    from hubo_kinematics.testing import node_process
+    from hubo_common.testing import node_process
     proc = drain(stack.enter_context(node_process(module, stop_timeout=STOP_TIMEOUT_S,
                                                   **kwargs)))
     stack.callback(stop, proc, STOP_TIMEOUT_S)
@@ -173,10 +174,10 @@ def _short(request, limit=300):
 @pytest.fixture(scope='module')
 def suite():
     """Start the nodes on domain 26, wait for their services; stop everything afterwards."""
+    from hubo_common.testing import private_ros_domain
+    from hubo_interfaces.srv import ComputeFK, InjectDisturbance, PlayMotion, SolveIK
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from hubo_interfaces.srv import ComputeFK, InjectDisturbance, PlayMotion, SolveIK
-    from hubo_kinematics.testing import private_ros_domain
 
     context = rclpy.Context()
     with contextlib.ExitStack() as stack:
@@ -189,9 +190,9 @@ def suite():
             executor = SingleThreadedExecutor(context=context)
             executor.add_node(node)
             clients = {name: node.create_client(srv, name) for name, srv in (
-                ('/hubo/compute_fk', ComputeFK), ('/hubo/solve_ik', SolveIK),
-                ('/hubo/play_motion', PlayMotion),
-                ('/hubo/vibration/inject_disturbance', InjectDisturbance))}
+                (registry.COMPUTE_FK, ComputeFK), (registry.SOLVE_IK, SolveIK),
+                (registry.PLAY_MOTION, PlayMotion),
+                (registry.INJECT_DISTURBANCE, InjectDisturbance))}
             for name, client in clients.items():
                 assert client.wait_for_service(timeout_sec=STARTUP_TIMEOUT_S), \
                     f'{name} not found: ' + '; '.join(
@@ -219,20 +220,20 @@ def _valid_ik():
 def _check_valid(suite):
     """Check that valid requests of every service succeed, with the right answers."""
     from hubo_interfaces.srv import InjectDisturbance, PlayMotion
-    fk, _ = suite.call('/hubo/compute_fk', _valid_fk())
+    fk, _ = suite.call(registry.COMPUTE_FK, _valid_fk())
     assert fk.success, fk.message
     assert len(fk.jacobian) == 18 and all(math.isfinite(v) for v in fk.jacobian)
-    ik, _ = suite.call('/hubo/solve_ik', _valid_ik())
+    ik, _ = suite.call(registry.SOLVE_IK, _valid_ik())
     assert ik.success, ik.message
     assert ik.position_error < 1e-5 and len(ik.joint_positions) == 6
     back = _valid_fk()
     back.leg, back.joint_positions = 'right', list(ik.joint_positions)
-    fk2, _ = suite.call('/hubo/compute_fk', back)
+    fk2, _ = suite.call(registry.COMPUTE_FK, back)
     p = fk2.foot_pose.pose.position
     assert math.dist((p.x, p.y, p.z), (0.05, -0.125, -1.2)) < 1e-5
-    play, _ = suite.call('/hubo/play_motion', PlayMotion.Request(motion='stand', speed=1.0))
+    play, _ = suite.call(registry.PLAY_MOTION, PlayMotion.Request(motion='stand', speed=1.0))
     assert play.success and play.duration > 0.0, play.message
-    inject, _ = suite.call('/hubo/vibration/inject_disturbance',
+    inject, _ = suite.call(registry.INJECT_DISTURBANCE,
                            InjectDisturbance.Request(axis='roll', kind='angle', magnitude=0.01))
     assert inject.success, inject.message
 
@@ -257,7 +258,7 @@ def _base_link(leg, frame, xyz):
 @given(fields=FK_REQUESTS)
 def test_compute_fk_answers_everything(suite, fields):
     from hubo_interfaces.srv import ComputeFK
-    response, _ = suite.call('/hubo/compute_fk', ComputeFK.Request(**fields))
+    response, _ = suite.call(registry.COMPUTE_FK, ComputeFK.Request(**fields))
     q = fields['joint_positions']
     valid = fields['leg'] in LEGS and fields['frame_id'] in FRAMES and len(q) == 6 and \
         _finite(q)
@@ -276,7 +277,7 @@ def test_solve_ik_answers_everything(suite, fields):
     request.target.header.frame_id = frame
     p = request.target.point
     p.x, p.y, p.z = _base_link(f['leg'], frame, point) if _finite(point) else point
-    response, _ = suite.call('/hubo/solve_ik', request)
+    response, _ = suite.call(registry.SOLVE_IK, request)
     seed, timeout = f['seed'], f['timeout']
     valid = f['leg'] in LEGS and frame in FRAMES and f['method'] in METHODS and \
         _finite(point) and len(seed) in (0, 6) and _finite(seed) and \
@@ -293,7 +294,7 @@ def test_solve_ik_answers_everything(suite, fields):
 @given(fields=PLAY_REQUESTS)
 def test_play_motion_answers_everything(suite, fields):
     from hubo_interfaces.srv import PlayMotion
-    response, _ = suite.call('/hubo/play_motion', PlayMotion.Request(**fields))
+    response, _ = suite.call(registry.PLAY_MOTION, PlayMotion.Request(**fields))
     speed = fields['speed']
     if fields['motion'] not in MOTIONS or not math.isfinite(speed) or speed <= 0.0:
         assert not response.success, (response.message, _short(fields))
@@ -305,7 +306,7 @@ def test_play_motion_answers_everything(suite, fields):
 @given(fields=INJECT_REQUESTS)
 def test_inject_disturbance_answers_everything(suite, fields):
     from hubo_interfaces.srv import InjectDisturbance
-    response, _ = suite.call('/hubo/vibration/inject_disturbance',
+    response, _ = suite.call(registry.INJECT_DISTURBANCE,
                              InjectDisturbance.Request(**fields))
     limit = {'angle': 0.5, 'impulse': 20.0}.get(fields['kind'])
     magnitude = fields['magnitude']
@@ -321,11 +322,11 @@ REFUSED_PLAYS = (('stand', 1e-9), ('stand', 1e-30), ('walk', 5e-324), ('dance', 
 @contextlib.contextmanager
 def _joint_states(suite):
     """Yield the list that a /joint_states subscription fills: (stamp [s], max |velocity|)."""
-    from hubo_kinematics.ros_common import STREAM_QOS
+    from hubo_common.ros import STREAM_QOS
     from sensor_msgs.msg import JointState
     samples = []
     sub = suite.node.create_subscription(
-        JointState, '/joint_states', lambda msg: samples.append((
+        JointState, registry.JOINT_STATES, lambda msg: samples.append((
             msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9,
             max(abs(v) for v in msg.velocity))), STREAM_QOS)
     try:
@@ -346,7 +347,7 @@ def _watch(suite, samples, seconds):
     subscription (``samples`` of :func:`_joint_states`) that has received samples already, so
     it is the whole window whatever the delivery delay.
     """
-    from hubo_kinematics.testing import wait_for
+    from hubo_common.testing import wait_for
     samples.clear()
     t0 = time.time()
     assert wait_for(lambda: samples and samples[-1][0] >= t0 + seconds, 30.0,
@@ -356,10 +357,10 @@ def _watch(suite, samples, seconds):
 
 def test_refused_play_motion_changes_nothing(suite):
     """A looping swing keeps moving after refused requests (tiny speeds among them)."""
+    from hubo_common.testing import wait_for
     from hubo_interfaces.srv import PlayMotion
-    from hubo_kinematics.testing import wait_for
     with _joint_states(suite) as samples:
-        response, _ = suite.call('/hubo/play_motion',
+        response, _ = suite.call(registry.PLAY_MOTION,
                                  PlayMotion.Request(motion='swing', loop=True, speed=1.0))
         assert response.success, response.message
         # Samples come in: the subscription has matched the node's publisher.
@@ -367,7 +368,7 @@ def test_refused_play_motion_changes_nothing(suite):
         assert _watch(suite, samples, 1.2) > 0.05    # swinging (1.5 s strokes, 0.5 s hold)
         frozen = []
         for motion, speed in REFUSED_PLAYS:
-            response, _ = suite.call('/hubo/play_motion',
+            response, _ = suite.call(registry.PLAY_MOTION,
                                      PlayMotion.Request(motion=motion, speed=speed))
             assert not response.success, (motion, speed, response.message)
             # A 1.2 s window of the looping swing always moves.
@@ -400,8 +401,8 @@ def test_nodes_exit_cleanly_on_sigterm(suite):
 
 def test_tiny_speed_answered_quickly(suite):
     """Run last, on a fresh trajectory node (a stall would spoil other tests): swing, then 1e-4."""
+    from hubo_common.testing import wait_for
     from hubo_interfaces.srv import PlayMotion
-    from hubo_kinematics.testing import wait_for
     old = suite.procs.get('hubo_trajectory.node')
     if old is not None and old.poll() is None:            # this test run alone: one server
         stop(old, STOP_TIMEOUT_S)
@@ -409,14 +410,14 @@ def test_tiny_speed_answered_quickly(suite):
         proc = start(stack, 'hubo_trajectory.node')
         suite.procs = {'hubo_trajectory.node': proc}
         samples = stack.enter_context(_joint_states(suite))
-        assert suite.clients['/hubo/play_motion'].wait_for_service(timeout_sec=STARTUP_TIMEOUT_S)
-        response, _ = suite.call('/hubo/play_motion',
+        assert suite.clients[registry.PLAY_MOTION].wait_for_service(timeout_sec=STARTUP_TIMEOUT_S)
+        response, _ = suite.call(registry.PLAY_MOTION,
                                  PlayMotion.Request(motion='swing', loop=True, speed=1.0))
         assert response.success, response.message
         # Moving (the blend is not trivial): a sample of the swing with some speed came.
         assert wait_for(lambda: samples and samples[-1][1] > 0.05, STARTUP_TIMEOUT_S,
                         spin=lambda: _spin(suite)), samples[-5:]
-        response, elapsed = suite.call('/hubo/play_motion',
+        response, elapsed = suite.call(registry.PLAY_MOTION,
                                        PlayMotion.Request(motion='stand', speed=1e-4),
                                        timeout=CALL_TIMEOUT_S)
         assert elapsed < 2.0, (elapsed, response.message)

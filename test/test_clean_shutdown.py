@@ -4,7 +4,7 @@ System test: the whole suite stopped by SIGINT or SIGTERM prints nothing unclean
 ``hubo-bringup --motion walk --record BAG`` (the real nodes, each its own process, two warm
 standbys, the recorder) walks for a second or two, then gets SIGINT (Ctrl-C) or SIGTERM
 (``kill``). Its whole output, its own lines and every node's, must have no line containing
-'FATAL', 'Traceback' or 'Exception in' (hubo_kinematics.shutdown.UNCLEAN_MARKS), every child must
+'FATAL', 'Traceback' or 'Exception in' (hubo_common.shutdown.UNCLEAN_MARKS), every child must
 stop on the forwarded signal (no "still running: sending SIGTERM"), and the exit code must be
 0. The failure this guards against was intermittent (a stream node's callback published after
 rclpy's signal handler had shut its context down; the EventsExecutor logged it as FATAL), so
@@ -17,8 +17,8 @@ import re
 import signal
 import time
 
-from hubo_kinematics.shutdown import unclean_lines
-from hubo_kinematics.testing import EntryScriptRun as Run
+from hubo_bringup.testing import EntryScriptRun as Run
+from hubo_common.shutdown import unclean_lines
 import pytest
 from suite_run import domain, missing_nodes
 

@@ -1,5 +1,5 @@
 """
-System tests of the suite's DDS configuration (``hubo_kinematics.dds``, its loopback profile).
+System tests of the suite's DDS configuration (``hubo_common.dds``, its loopback profile).
 
 - No DDS packet leaves loopback: the whole suite records a walk inside a network namespace made
   by this test that also has a veth link (to a second namespace of the test, with IPv6 off so
@@ -21,8 +21,10 @@ import sys
 import time
 
 from hubo_bringup.bag import bag_summary
-from hubo_kinematics import dds
-from hubo_kinematics.testing import child_env, EntryScriptRun
+from hubo_bringup.testing import EntryScriptRun
+from hubo_common import dds
+from hubo_common.testing import child_env
+from hubo_description import registry
 from netns import Namespaces, Process, skip_reason
 import pytest
 from suite_run import domain, missing_nodes
@@ -37,7 +39,7 @@ PROBE_TIMEOUT_S = 20.0       # bound on the control's wait for its first packet 
 
 def _stock_env(discovery_range, domain_id):
     """ROS 2's stock settings (no profile), ``discovery_range``, on ``domain_id``."""
-    env = child_env('hubo_kinematics.testing')
+    env = child_env('hubo_common.testing')
     for key in dds.VARIABLES:
         env.pop(key, None)
     env.update({'ROS_AUTOMATIC_DISCOVERY_RANGE': discovery_range,
@@ -114,7 +116,7 @@ def test_a_recorded_walk_sends_nothing_outside_loopback(namespaces, tmp_path, ca
     _assert_client_used_the_suite(result, text)
     assert after == before, f'veth packets (tx, rx of A, tx, rx of B): {before} -> {after}'
     topics, _, _ = bag_summary(bag)
-    for topic in ('/joint_states', '/hubo/joint_torques', '/hubo/vibration/state'):
+    for topic in (registry.JOINT_STATES, registry.JOINT_TORQUES, registry.VIBRATION_STATE):
         assert topics.get(topic, (None, 0))[1] > 500, topics
     with capsys.disabled():
         print(f'\nloopback only: veth packet counters {before} -> {after} during a recorded '

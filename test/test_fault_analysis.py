@@ -10,6 +10,7 @@ import doctest
 from pathlib import Path
 import sys
 
+from hubo_description import registry
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'bench'))
@@ -17,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'bench'))
 import _faults as faults  # noqa: E402, I100 - bench/ is put on the path above
 
 NS = 1_000_000_000
-TOPIC = '/hubo/vibration/state'
+TOPIC = registry.VIBRATION_STATE
 T_KILL = 105.005          # [s]
 
 
@@ -67,7 +68,7 @@ def test_only_losses_away_from_the_restart_count_against_the_recorder(run):
         # In the window: the half-delivered last sample and the new node's 105.50-105.79 s.
         assert len(run.lost_at_rediscovery[topic]) == 1 + 30
     # No kill feeds these two topics: every message the bag lacks is a loss.
-    for topic in ('/joint_states', '/hubo/joint_torques'):
+    for topic in (registry.JOINT_STATES, registry.JOINT_TORQUES):
         assert len(run.missing_in_bag[topic]) == 1 + 2 + 30
         assert run.lost_at_rediscovery[topic] == []
 
@@ -94,7 +95,7 @@ def test_a_stall_is_a_gap_elsewhere_and_the_restart_is_not(run):
     for topic in faults.INTERRUPTS['hubo_vibration']:
         assert run.gaps_elsewhere[topic] == [(0.31, pytest.approx(107.991, abs=1e-9))]
     # Without a kill, the late sample and the restart make gaps elsewhere too.
-    assert [g for g, _ in run.gaps_elsewhere['/joint_states']] == [0.11, 0.71, 0.31]
+    assert [g for g, _ in run.gaps_elsewhere[registry.JOINT_STATES]] == [0.11, 0.71, 0.31]
 
 
 def test_doctests_of_the_fault_helpers():

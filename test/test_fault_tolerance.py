@@ -27,6 +27,7 @@ import sys
 
 from hubo_bringup.bag import bag_summary
 from hubo_bringup.supervisor import RestartPolicy
+from hubo_description import registry
 import pytest
 from suite_run import domain, missing_nodes
 
@@ -51,7 +52,7 @@ MATCH_SLACK_S = 1.0
 @pytest.fixture(scope='module')
 def private_domain():
     """Give this module its own domain (31) for the test process and its children."""
-    from hubo_kinematics.testing import private_ros_domain
+    from hubo_common.testing import private_ros_domain
     with private_ros_domain(DOMAIN_MODULE) as domain_id:
         yield domain_id
 
@@ -164,4 +165,4 @@ def test_a_sigkilled_recorder_is_restarted_and_records_again(recorder_run):
     assert 'failed for good' not in res.text
     # The restarted recorder writes the rest of the run next to the killed one's bag.
     topics, _, _ = bag_summary(base / 'bag_1')
-    assert topics.get('/joint_states', ('', 0))[1] > 0, topics
+    assert topics.get(registry.JOINT_STATES, ('', 0))[1] > 0, topics

@@ -13,7 +13,9 @@ import re
 import signal
 import time
 
-from hubo_kinematics.testing import EntryScriptRun as Run, wait_for
+from hubo_bringup.testing import EntryScriptRun as Run
+from hubo_common.testing import wait_for
+from hubo_description import registry
 import psutil
 import pytest
 from suite_run import domain, missing_nodes
@@ -29,7 +31,7 @@ def test_sigkill_a_node_then_sigint_the_suite(tmp_path):
     try:
         assert run.wait_line('playing walk:', 60.0), run.text
         # Torques recorded before the kill (checked below): wait until the bag on disk has them.
-        assert wait_for(lambda: len(flushed_log_times(bag, '/hubo/joint_torques')) > 20, 30.0,
+        assert wait_for(lambda: len(flushed_log_times(bag, registry.JOINT_TORQUES)) > 20, 30.0,
                         period=0.25), run.text
         victim = run.child('hubo_dynamics')
         assert victim is not None, run.text
@@ -45,7 +47,7 @@ def test_sigkill_a_node_then_sigint_the_suite(tmp_path):
         assert run.wait_for(r'\[hubo_dynamics\] \[INFO\].*torques out', 30.0,
                             after=t_restart) is not None, run.text
         # Then let it work: wait until the bag on disk has the torques checked below.
-        assert wait_for(lambda: sum(1 for t in flushed_log_times(bag, '/hubo/joint_torques')
+        assert wait_for(lambda: sum(1 for t in flushed_log_times(bag, registry.JOINT_TORQUES)
                                     if t > t_kill + 1.0) > 100, 30.0, period=0.25), run.text
         children = psutil.Process(run.proc.pid).children(recursive=True)
         assert len(children) >= 5
@@ -67,13 +69,13 @@ def test_sigkill_a_node_then_sigint_the_suite(tmp_path):
     printed = dict(re.findall(r'\[hubo_recorder\]\s+(/\S+)\s+(\d+)', run.text))
     assert printed and {t: int(n) for t, n in printed.items()} == \
         {t: n for t, (_, n) in topics.items()}
-    torque_times = [t * 1e-9 for _, t, _ in read_messages(bag, topics={'/hubo/joint_torques'})]
+    torque_times = [t * 1e-9 for _, t, _ in read_messages(bag, topics={registry.JOINT_TORQUES})]
     before = [t for t in torque_times if t < t_kill]
     after = [t for t in torque_times if t > t_kill + 1.0]
     assert len(before) > 20 and len(after) > 100, (len(before), len(after))
     gap = max(b - a for a, b in zip(torque_times[:-1], torque_times[1:]))
     assert gap < 10.0
-    js = [t * 1e-9 for _, t, _ in read_messages(bag, topics={'/joint_states'})]
+    js = [t * 1e-9 for _, t, _ in read_messages(bag, topics={registry.JOINT_STATES})]
     assert max(b - a for a, b in zip(js[:-1], js[1:])) < 0.5   # the stream never stopped
 
 
@@ -89,6 +91,6 @@ def test_single_process_suite_records_the_same_topics(tmp_path):
     assert code == 0, run.text
     assert 'hubo_suite (pid' in run.text and '(single process)' in run.text
     topics, _, _ = bag_summary(bag)
-    for topic in ('/joint_states', '/hubo/joint_torques', '/hubo/vibration/state',
-                  '/hubo/trajectory', '/hubo/trajectory_torques'):
+    for topic in (registry.JOINT_STATES, registry.JOINT_TORQUES, registry.VIBRATION_STATE,
+                  registry.TRAJECTORY, registry.TRAJECTORY_TORQUES):
         assert topics.get(topic, (None, 0))[1] > 0, topics

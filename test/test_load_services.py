@@ -29,7 +29,7 @@ CALL_TIMEOUT = 30.0   # [s] per call; an unanswered call counts as lost
 @pytest.fixture(scope='module')
 def kinematics_node():
     """Run the kinematics node as a process on domain 21 (the environment restored after)."""
-    from hubo_kinematics.testing import node_process, private_ros_domain
+    from hubo_common.testing import node_process, private_ros_domain
     with private_ros_domain(DOMAIN_ID) as domain:
         with node_process('hubo_kinematics.node') as proc:
             yield proc, domain

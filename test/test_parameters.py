@@ -187,9 +187,9 @@ class Nodes:
 @pytest.fixture(scope='module')
 def nodes():
     """Start the four nodes on domain 27 (trajectory idle), with parameter clients ready."""
+    from hubo_common.testing import node_process, private_ros_domain
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
-    from hubo_kinematics.testing import node_process, private_ros_domain
 
     context = rclpy.Context()
     modules = {'hubo_kinematics': [], 'hubo_trajectory': ['-p', 'initial_motion:=""'],

@@ -11,7 +11,8 @@ plan, matched by ``hubo_dynamics.plan``); the plan torque profiles equal it exac
 import subprocess
 import sys
 
-from hubo_kinematics.testing import EntryScriptRun as Run
+from hubo_bringup.testing import EntryScriptRun as Run
+from hubo_description import registry
 import numpy as np
 import pytest
 from suite_run import domain, missing_nodes
@@ -20,13 +21,13 @@ MISSING = missing_nodes()
 pytestmark = pytest.mark.skipif(bool(MISSING), reason=f'node modules missing: {MISSING}')
 
 EXPECTED_TYPES = {
-    '/joint_states': 'sensor_msgs/msg/JointState',
-    '/hubo/trajectory': 'trajectory_msgs/msg/JointTrajectory',
-    '/hubo/trajectory_torques': 'trajectory_msgs/msg/JointTrajectory',
-    '/hubo/joint_torques': 'sensor_msgs/msg/JointState',
-    '/hubo/vibration/state': 'sensor_msgs/msg/JointState',
-    '/hubo/vibration/open_loop': 'sensor_msgs/msg/JointState',
-    '/hubo/bringup/motion': 'std_msgs/msg/String',
+    registry.JOINT_STATES: 'sensor_msgs/msg/JointState',
+    registry.TRAJECTORY: 'trajectory_msgs/msg/JointTrajectory',
+    registry.TRAJECTORY_TORQUES: 'trajectory_msgs/msg/JointTrajectory',
+    registry.JOINT_TORQUES: 'sensor_msgs/msg/JointState',
+    registry.VIBRATION_STATE: 'sensor_msgs/msg/JointState',
+    registry.VIBRATION_OPEN_LOOP: 'sensor_msgs/msg/JointState',
+    registry.BRINGUP_MOTION: 'std_msgs/msg/String',
 }
 TORQUE_TOL = 1e-9         # [N m] recorded torque vs the core for the same sample
 PLAN_TORQUE_TOL = 1e-9    # [N m] plan torque profile vs the core (same inputs, exact)
@@ -81,29 +82,29 @@ def test_every_topic_recorded_with_its_type(walk_run):
         assert topic in topics, topics
         assert topics[topic][0] == msgtype
         assert topics[topic][1] > 0, topic
-    assert topics['/joint_states'][1] > 6 * 200 * 0.5     # 200 Hz for the 6 s (loaded VM)
+    assert topics[registry.JOINT_STATES][1] > 6 * 200 * 0.5     # 200 Hz for the 6 s (loaded VM)
 
 
 def test_joint_states_carry_the_suite_joints(messages):
-    from hubo_kinematics.model import load_model
+    from hubo_description.model import load_model
     names = list(load_model().joint_names)
-    for _, msg in messages['/joint_states'][::50]:
+    for _, msg in messages[registry.JOINT_STATES][::50]:
         assert list(msg.name) == names and len(msg.position) == 12
-    motions = [m.data for _, m in messages['/hubo/bringup/motion']]
+    motions = [m.data for _, m in messages[registry.BRINGUP_MOTION]]
     assert motions == ['walk']
 
 
 def test_recorded_torques_match_the_dynamics_core(walk_run):
     """Replay the bag in receive order through the core: Plan.match for qdd, then rnea."""
     from hubo_bringup.bag import read_messages
+    from hubo_description.model import load_model
     from hubo_dynamics.plan import Plan
     from hubo_dynamics.rnea import rnea_robot
-    from hubo_kinematics.model import load_model
     model = load_model()
     plan, errors, unmatched = None, [], 0
-    for topic, _, msg in read_messages(walk_run[0], topics={'/hubo/trajectory',
-                                                            '/hubo/joint_torques'}):
-        if topic == '/hubo/trajectory':
+    for topic, _, msg in read_messages(walk_run[0], topics={registry.TRAJECTORY,
+                                                            registry.JOINT_TORQUES}):
+        if topic == registry.TRAJECTORY:
             plan = Plan([p.time_from_start.sec + p.time_from_start.nanosec * 1e-9
                          for p in msg.points], [p.positions for p in msg.points],
                         [p.velocities for p in msg.points], [p.accelerations for p in msg.points])
@@ -134,11 +135,11 @@ def test_recorded_torques_match_the_dynamics_core(walk_run):
 
 
 def test_plan_torque_profiles_match_the_core_exactly(messages):
+    from hubo_description.model import load_model
     from hubo_dynamics.rnea import rnea_robot
-    from hubo_kinematics.model import load_model
     model = load_model()
-    assert messages['/hubo/trajectory_torques']
-    for _, msg in messages['/hubo/trajectory_torques']:
+    assert messages[registry.TRAJECTORY_TORQUES]
+    for _, msg in messages[registry.TRAJECTORY_TORQUES]:
         q, qd, qdd, eff = (np.array([getattr(p, f) for p in msg.points]) for f in
                            ('positions', 'velocities', 'accelerations', 'effort'))
         tau = rnea_robot(model, q, qd, qdd)
@@ -146,7 +147,7 @@ def test_plan_torque_profiles_match_the_core_exactly(messages):
 
 
 def test_vibration_streams_name_the_swing_hip(messages):
-    for topic in ('/hubo/vibration/state', '/hubo/vibration/open_loop'):
+    for topic in (registry.VIBRATION_STATE, registry.VIBRATION_OPEN_LOOP):
         names = {n for _, m in messages[topic] for n in m.name}
         assert names and all(n.endswith(('hip_roll', 'hip_pitch')) for n in names), names
 

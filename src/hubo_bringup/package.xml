@@ -8,6 +8,8 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>hubo_description</exec_depend>
+  <exec_depend>hubo_common</exec_depend>
   <exec_depend>hubo_interfaces</exec_depend>
   <exec_depend>hubo_kinematics</exec_depend>
   <exec_depend>hubo_trajectory</exec_depend>

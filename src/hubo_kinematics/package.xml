@@ -8,6 +8,8 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>hubo_description</exec_depend>
+  <exec_depend>hubo_common</exec_depend>
   <exec_depend>hubo_interfaces</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>

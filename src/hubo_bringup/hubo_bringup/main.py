@@ -13,7 +13,7 @@ Every node runs as its own process (``python -m hubo_<pkg>.node --ros-args -r __
 prefixed with the node name, restarts with backoff, SIGINT/SIGTERM forwarded, exit code 1 when a
 node failed for good (or the suite never became ready, or a motion was refused).
 DDS stays on loopback: every process runs on the suite's Fast DDS profile
-(:mod:`hubo_kinematics.dds`; ``--static-peers`` adds the named machines).
+(:mod:`hubo_common.dds`; ``--static-peers`` adds the named machines).
 """
 
 import argparse
@@ -25,12 +25,12 @@ import signal
 import sys
 import time
 
-from hubo_kinematics import dds
+from hubo_common import dds
+from hubo_description import registry
 
 from .schedule import Playlist
-from .suite import child_environment, default_params_file, module_available, MOTION_TOPIC, \
-    node_command, NODES, parse_motions, RECORDER, RECORDER_STATUS_TOPIC, select_nodes, \
-    SINGLE_PROCESS
+from .suite import (child_environment, default_params_file, module_available, node_command, NODES,
+                    parse_motions, RECORDER, select_nodes, SINGLE_PROCESS)
 from .supervisor import ProcessSpec, RestartPolicy, Supervisor
 
 READY_TIMEOUT_S = 60.0
@@ -166,18 +166,18 @@ class SuiteClient:
         self.expected = [NODES[k].name for k in keys] + ([RECORDER.name] if record else [])
         self.services = [s for k in keys for s in NODES[k].services]
         self.clients = {}
+        from hubo_common.ros import SERVICE_QOS
         from hubo_interfaces.srv import PlayMotion
-        from hubo_kinematics.ros_common import SERVICE_QOS
         self.PlayMotion = PlayMotion
         if 'trajectory' in keys:
-            self.play_client = self.node.create_client(PlayMotion, '/hubo/play_motion',
+            self.play_client = self.node.create_client(PlayMotion, registry.PLAY_MOTION,
                                                        qos_profile=SERVICE_QOS)
         else:
             self.play_client = None
         from hubo_interfaces.srv import InjectDisturbance
         self.InjectDisturbance = InjectDisturbance
         self.disturb_client = self.node.create_client(
-            InjectDisturbance, '/hubo/vibration/inject_disturbance', qos_profile=SERVICE_QOS) \
+            InjectDisturbance, registry.INJECT_DISTURBANCE, qos_profile=SERVICE_QOS) \
             if 'vibration' in keys else None
         self._future = None
         self._future_t = None
@@ -189,10 +189,10 @@ class SuiteClient:
         from rclpy.qos import DurabilityPolicy, QoSProfile
         from std_msgs.msg import String
         self.String = String
-        self.motion_pub = self.node.create_publisher(String, MOTION_TOPIC, QoSProfile(
+        self.motion_pub = self.node.create_publisher(String, registry.BRINGUP_MOTION, QoSProfile(
             depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         if record:
-            self.node.create_subscription(String, RECORDER_STATUS_TOPIC, self._on_status, 10)
+            self.node.create_subscription(String, registry.RECORDER_STATUS, self._on_status, 10)
 
     def _on_status(self, msg):
         try:

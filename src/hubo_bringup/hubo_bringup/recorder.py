@@ -27,6 +27,7 @@ import signal
 import sys
 import time
 
+from hubo_description import registry
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 import rclpy
 from rclpy.node import Node
@@ -35,7 +36,7 @@ from rclpy.signals import SignalHandlerOptions
 from std_msgs.msg import String
 
 from .bag import BagWriter, make_typestore, qos
-from .suite import RECORDER, RECORDER_STATUS_TOPIC, TOPICS, TOPICS_BY_NAME
+from .suite import RECORDER, TOPICS, TOPICS_BY_NAME
 
 STREAM_DEPTH = 1000
 DISCOVERY_PERIOD_S = 0.5
@@ -99,7 +100,7 @@ class Recorder(Node):
         self._flush_timer = self.create_timer(self.get_parameter('flush_period').value,
                                               self.bag.flush)
         self._graph_timer = self.create_timer(DISCOVERY_PERIOD_S, self._discover)
-        self._status_pub = self.create_publisher(String, RECORDER_STATUS_TOPIC, 10)
+        self._status_pub = self.create_publisher(String, registry.RECORDER_STATUS, 10)
         self._status_timer = self.create_timer(STATUS_PERIOD_S, self._publish_status)
         self.get_logger().info(f'recording {len(self.topics)} topics to {path}')
 

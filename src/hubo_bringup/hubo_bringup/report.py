@@ -26,11 +26,10 @@ import html
 from pathlib import Path
 import sys
 
+from hubo_description import registry
 import numpy as np
 
 from .bag import bag_summary, read_messages
-from .suite import MOTION_TOPIC
-
 
 IK_START_DH = (-0.125, 0.23, -1.21)     # [m] report section C, Fig. 5
 IK_TARGET_DH = (-0.5, -0.6, -0.5)       # [m]
@@ -95,19 +94,19 @@ class Recording:
         self.torque_plans = []
         self.events = []
         for topic, t_ns, msg in read_messages(self.bag):
-            if topic == MOTION_TOPIC:
+            if topic == registry.BRINGUP_MOTION:
                 self.events.append((t_ns * 1e-9, str(msg.data).split()[0] if msg.data else ''))
-            elif topic in ('/hubo/trajectory', '/hubo/trajectory_torques'):
+            elif topic in (registry.TRAJECTORY, registry.TRAJECTORY_TORQUES):
                 plan = {'t': _stamp(msg.header, t_ns), 'recv': t_ns * 1e-9,
                         'name': msg.header.frame_id, 'joints': list(msg.joint_names),
                         'time': np.array([_duration(p.time_from_start) for p in msg.points]),
                         'position': _points(msg, 'positions'),
                         'velocity': _points(msg, 'velocities'),
                         'effort': _points(msg, 'effort')}
-                (self.plans if topic == '/hubo/trajectory' else self.torque_plans).append(plan)
+                (self.plans if topic == registry.TRAJECTORY else self.torque_plans).append(plan)
             elif hasattr(msg, 'name') and hasattr(msg, 'position'):
                 self.streams.setdefault(topic, Stream()).add(_stamp(msg.header, t_ns), msg)
-        js = self.streams.get('/joint_states')
+        js = self.streams.get(registry.JOINT_STATES)
         self.t0 = js.t[0] if js and js.t else min(
             [s.t[0] for s in self.streams.values() if s.t] + [p['t'] for p in self.plans] + [0])
 
@@ -126,7 +125,7 @@ class Recording:
         window of its own, named ``motion<k>``.
         """
         plans = sorted(self.plans, key=lambda p: p['recv'])
-        js = self.stream('/joint_states')
+        js = self.stream(registry.JOINT_STATES)
         t_last = (js.t[-1] if js else max([p['t'] for p in plans] + [self.t0])) - self.t0
         windows = []
         if self.events:
@@ -159,9 +158,8 @@ def motion_name(plan, index):
     >>> motion_name({'name': 'walk'}, 0), motion_name({'name': ''}, 2)
     ('walk', 'motion2')
     """
-    from .suite import MOTIONS
     name = str(plan.get('name', '')).split(':')[0].strip()
-    return name if name in MOTIONS else f'motion{index}'
+    return name if name in registry.MOTIONS else f'motion{index}'
 
 
 def pose_boundaries(times, velocities, tol=ZERO_VELOCITY_TOL):
@@ -205,13 +203,13 @@ def _leg_names(model, leg):
 
 def fig_joint_angles(rec, model, out):
     """Joint angles [deg] of both legs over time."""
-    js = rec.stream('/joint_states')
+    js = rec.stream(registry.JOINT_STATES)
     if js is None:
         return None
     plt = _plt()
     t = js.times - rec.t0
     fig, axes = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
-    for ax, leg in zip(axes, ('left', 'right')):
+    for ax, leg in zip(axes, registry.LEGS):
         names = _leg_names(model, leg)
         q = js.array('position', names)
         for j, n in enumerate(names):
@@ -234,9 +232,9 @@ def _shade_motions(ax, rec):
 
 def fig_foot_positions(rec, model, out):
     """Both feet [m] in base_link over time (FK of the recorded joint angles)."""
-    from hubo_kinematics.frames import point_from_dh_base
+    from hubo_description.frames import point_from_dh_base
     from hubo_kinematics.kinematics import foot_position
-    js = rec.stream('/joint_states')
+    js = rec.stream(registry.JOINT_STATES)
     if js is None:
         return None
     plt = _plt()
@@ -260,7 +258,7 @@ def fig_foot_positions(rec, model, out):
 
 def fig_torques_per_motion(rec, model, out):
     """One figure per motion window: torques [N m] of every joint, left and right leg."""
-    tq = rec.stream('/hubo/joint_torques')
+    tq = rec.stream(registry.JOINT_TORQUES)
     if tq is None:
         return []
     plt = _plt()
@@ -272,7 +270,7 @@ def fig_torques_per_motion(rec, model, out):
         if not np.any(sel):
             continue
         fig, axes = plt.subplots(1, 2, figsize=(13, 5), sharey=True)
-        for ax, leg in zip(axes, ('left', 'right')):
+        for ax, leg in zip(axes, registry.LEGS):
             names = _leg_names(model, leg)
             tau = tq.array('effort', names)[sel]
             for j, n in enumerate(names):
@@ -289,7 +287,7 @@ def fig_torques_per_motion(rec, model, out):
 
 def fig_walk_poses(rec, model, out):
     """Left-leg torques [N m] for each pose transition of the first walk plan (Figs. 10-15)."""
-    tq = rec.stream('/hubo/joint_torques')
+    tq = rec.stream(registry.JOINT_TORQUES)
     walks = [w for w in rec.motion_windows() if w[0] == 'walk']
     if tq is None or not walks:
         return None
@@ -329,11 +327,11 @@ def fig_walk_poses(rec, model, out):
 
 def fig_vibration(rec, out):
     """Swing-leg hip roll/pitch with PD, without PD, and the commanded angle (Fig. 17)."""
-    closed = rec.stream('/hubo/vibration/state')
-    opened = rec.stream('/hubo/vibration/open_loop')
+    closed = rec.stream(registry.VIBRATION_STATE)
+    opened = rec.stream(registry.VIBRATION_OPEN_LOOP)
     if closed is None and opened is None:
         return None
-    js = rec.stream('/joint_states')
+    js = rec.stream(registry.JOINT_STATES)
     plt = _plt()
     fig, axes = plt.subplots(2, 2, figsize=(13, 7), sharex=True)
     for col, axis in enumerate(('roll', 'pitch')):
@@ -509,7 +507,7 @@ def write_index(out, figures, rec, notes):
 
 def write_report(bag, out, direct=True):
     """Read ``bag``, write every figure and the index into ``out``; return the index path."""
-    from hubo_kinematics.model import load_model
+    from hubo_description.model import load_model
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     model = load_model()

@@ -16,19 +16,21 @@ node's command line as one JSON line to the standby's stdin; the standby takes t
 its process title (``setproctitle``, so ``ps`` and the tests see the node), sets ``sys.argv`` to it
 and calls the preloaded module's ``main()`` (any other module runs as ``python -m`` runs it). The
 module's ``run_node`` builds the node on the existing context
-(:func:`hubo_kinematics.ros_common.adopt_standby`). The supervisor starts a fresh standby right
+(the ``placeholder`` hook of :func:`hubo_common.ros.run_node`). The supervisor starts a fresh
+standby right
 after. A module run so must start its node with ``run_node`` (every node of the suite does).
 
 Protocol (stdin, one line): ``{"cmd": [python, "-m", module, arg, ...]}``. A command that is not
 ``python -m module ...`` is exec'ed instead (no warm start, but still no fork). End of input,
 SIGINT or SIGTERM end the standby with exit code 0. SIGINT and SIGTERM only request the stop
-(:mod:`hubo_kinematics.shutdown`, installed first of all, and rclpy initialised without its own
+(:mod:`hubo_common.shutdown`, installed first of all, and rclpy initialised without its own
 handlers), as in a node started by ``run_node``: so the node a standby becomes stops exactly as a
 cold-started one, and a signal that arrives while it becomes the node is kept, not lost.
 """
 
 import argparse
 import importlib
+import inspect
 import json
 import os
 import runpy
@@ -99,10 +101,9 @@ def main(argv=None):
     args = p.parse_args(argv)
     t0 = time.monotonic()
     # As run_node does, before the slow imports: a signal only requests the stop.
-    from hubo_kinematics import shutdown
+    from hubo_common import shutdown
     shutdown.install()
     import rclpy
-    from hubo_kinematics.ros_common import adopt_standby
     from rclpy.signals import SignalHandlerOptions
     failed = preload([m for m in args.preload.split(',') if m])
     rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
@@ -137,10 +138,14 @@ def main(argv=None):
         os.execv(cmd[0], cmd)
     set_title([sys.executable, '-m'] + cmd)
     sys.argv = cmd
-    adopt_standby(placeholder)
-    # A preloaded module is imported already: its main() is the node. Any other module runs
-    # as ``python -m`` would run it (once, as __main__).
+    # A preloaded module is imported already: its main() is the node, handed this process's
+    # participant (hubo_common.ros.run_node's placeholder hook). Any other module runs as
+    # ``python -m`` would run it (once, as __main__), in a participant of its own.
     entry = getattr(sys.modules.get(module), 'main', None)
+    if callable(entry) and 'placeholder' in inspect.signature(entry).parameters:
+        return entry(placeholder=placeholder)
+    placeholder.destroy_node()
+    rclpy.try_shutdown()
     if callable(entry):
         return entry()
     runpy.run_module(module, run_name='__main__', alter_sys=True)

@@ -10,7 +10,8 @@ import os
 from pathlib import Path
 import sys
 
-MOTIONS = ('stand', 'swing', 'kick', 'walk')
+from hubo_description import registry
+
 CONFIG_FILE_NAME = 'hubo.yaml'
 PACKAGE_NAME = 'hubo_bringup'
 
@@ -33,14 +34,14 @@ class NodeInfo:
 
 NODES = {
     'kinematics': NodeInfo('kinematics', 'hubo_kinematics', 'hubo_kinematics.node',
-                           ('/hubo/compute_fk', '/hubo/solve_ik')),
+                           (registry.COMPUTE_FK, registry.SOLVE_IK)),
     'trajectory': NodeInfo('trajectory', 'hubo_trajectory', 'hubo_trajectory.node',
-                           ('/hubo/play_motion',), ('/joint_states',)),
+                           (registry.PLAY_MOTION,), (registry.JOINT_STATES,)),
     'dynamics': NodeInfo('dynamics', 'hubo_dynamics', 'hubo_dynamics.node', (),
-                         ('/hubo/joint_torques',)),
+                         (registry.JOINT_TORQUES,)),
     'vibration': NodeInfo('vibration', 'hubo_vibration', 'hubo_vibration.node',
-                          ('/hubo/vibration/inject_disturbance',),
-                          ('/hubo/vibration/state', '/hubo/vibration/open_loop')),
+                          (registry.INJECT_DISTURBANCE,),
+                          (registry.VIBRATION_STATE, registry.VIBRATION_OPEN_LOOP)),
 }
 RECORDER = NodeInfo('recorder', 'hubo_recorder', 'hubo_bringup.recorder', ())
 SINGLE_PROCESS = NodeInfo('suite', 'hubo_suite', 'hubo_bringup.single_process', ())
@@ -56,18 +57,16 @@ class TopicInfo:
 
 
 TOPICS = (
-    TopicInfo('/joint_states', 'sensor_msgs/msg/JointState'),
-    TopicInfo('/hubo/trajectory', 'trajectory_msgs/msg/JointTrajectory', latched=True),
-    TopicInfo('/hubo/trajectory_torques', 'trajectory_msgs/msg/JointTrajectory', latched=True),
-    TopicInfo('/hubo/joint_torques', 'sensor_msgs/msg/JointState'),
-    TopicInfo('/hubo/vibration/state', 'sensor_msgs/msg/JointState'),
-    TopicInfo('/hubo/vibration/open_loop', 'sensor_msgs/msg/JointState'),
-    TopicInfo('/hubo/bringup/motion', 'std_msgs/msg/String', latched=True),
+    TopicInfo(registry.JOINT_STATES, 'sensor_msgs/msg/JointState'),
+    TopicInfo(registry.TRAJECTORY, 'trajectory_msgs/msg/JointTrajectory', latched=True),
+    TopicInfo(registry.TRAJECTORY_TORQUES, 'trajectory_msgs/msg/JointTrajectory', latched=True),
+    TopicInfo(registry.JOINT_TORQUES, 'sensor_msgs/msg/JointState'),
+    TopicInfo(registry.VIBRATION_STATE, 'sensor_msgs/msg/JointState'),
+    TopicInfo(registry.VIBRATION_OPEN_LOOP, 'sensor_msgs/msg/JointState'),
+    TopicInfo(registry.BRINGUP_MOTION, 'std_msgs/msg/String', latched=True),
 )
 # Published by hubo-bringup at every /hubo/play_motion request it makes: the motion's name.
-MOTION_TOPIC = '/hubo/bringup/motion'
 # Published by the recorder (std_msgs/String, JSON): bag path and message counts per topic.
-RECORDER_STATUS_TOPIC = '/hubo/recorder/status'
 TOPICS_BY_NAME = {t.name: t for t in TOPICS}
 
 
@@ -98,14 +97,15 @@ def parse_motions(text):
     >>> parse_motions('walk')
     ['walk']
     >>> parse_motions('all')
-    ['stand', 'swing', 'kick', 'walk']
+    list(registry.MOTIONS)
     """
     names = [m.strip() for m in str(text).split(',') if m.strip()]
     if names == ['all']:
-        return list(MOTIONS)
-    bad = [m for m in names if m not in MOTIONS]
+        return list(registry.MOTIONS)
+    bad = [m for m in names if m not in registry.MOTIONS]
     if bad or not names:
-        raise ValueError(f'unknown motion(s) {bad or text!r}; known: {", ".join(MOTIONS)}, all')
+        known = ', '.join(registry.MOTIONS)
+        raise ValueError(f'unknown motion(s) {bad or text!r}; known: {known}, all')
     return names
 
 
@@ -144,7 +144,7 @@ def child_environment(domain_id=None, base=None, static_peers=None):
     """
     Environment for the children: the suite's DDS settings, the domain id when given.
 
-    DDS stays on loopback (:func:`hubo_kinematics.dds.environment`: the suite's profile, or the
+    DDS stays on loopback (:func:`hubo_common.dds.environment`: the suite's profile, or the
     stock LOCALHOST settings with ``HUBO_DDS=localhost``). ``static_peers`` (addresses of the
     machines running the rest of a split suite) is the only way beyond this machine: discovery
     then goes to 127.0.0.1 and those addresses, never multicast (see docs/distributed.md).
@@ -152,7 +152,7 @@ def child_environment(domain_id=None, base=None, static_peers=None):
     The source tree of every suite package found on ``sys.path`` is kept on PYTHONPATH, so the
     children run the same code as this process.
     """
-    from hubo_kinematics import dds
+    from hubo_common import dds
     env = dds.environment(os.environ if base is None else base, static_peers or ())
     if domain_id is not None:
         env['ROS_DOMAIN_ID'] = str(int(domain_id))

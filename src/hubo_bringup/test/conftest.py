@@ -4,7 +4,7 @@ import os
 from pathlib import Path
 import sys
 
-from hubo_kinematics.testing import isolate_ros_domain
+from hubo_common.testing import isolate_ros_domain
 
 isolate_ros_domain(15)
 

@@ -17,9 +17,11 @@ import os
 import sys
 import time
 
+from hubo_description import registry
 
-def main():
-    """Run the stand-in role given as first argument."""
+
+def main(placeholder=None):
+    """Run the stand-in role given as first argument (``placeholder``: as ``run_node``'s)."""
     args = sys.argv[1:]
     remap = [a for a in args if a.startswith('__node:=hubo_')]
     role = remap[0].split(':=hubo_', 1)[1] if remap else args[0]
@@ -33,8 +35,8 @@ def main():
         while True:
             time.sleep(0.05)
 
+    from hubo_common.ros import PLAN_QOS, run_node, STREAM_QOS
     from hubo_interfaces.srv import ComputeFK, InjectDisturbance, PlayMotion, SolveIK
-    from hubo_kinematics.ros_common import PLAN_QOS, run_node, STREAM_QOS
     import rclpy.node
     from sensor_msgs.msg import JointState
     from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -47,24 +49,24 @@ def main():
             super().__init__('hubo_' + role, **kwargs)
             self.t0 = time.monotonic()
             if role == 'trajectory':
-                self.js = self.create_publisher(JointState, '/joint_states', STREAM_QOS)
-                self.plan = self.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
-                self.create_service(PlayMotion, '/hubo/play_motion', self.play)
+                self.js = self.create_publisher(JointState, registry.JOINT_STATES, STREAM_QOS)
+                self.plan = self.create_publisher(JointTrajectory, registry.TRAJECTORY, PLAN_QOS)
+                self.create_service(PlayMotion, registry.PLAY_MOTION, self.play)
                 self.create_timer(0.005, self.tick)
                 self.publish_plan()
             elif role == 'dynamics':
-                self.tq = self.create_publisher(JointState, '/hubo/joint_torques', STREAM_QOS)
+                self.tq = self.create_publisher(JointState, registry.JOINT_TORQUES, STREAM_QOS)
                 self.create_timer(0.005, self.tick)
             elif role == 'vibration':
-                self.vs = self.create_publisher(JointState, '/hubo/vibration/state', STREAM_QOS)
-                self.vo = self.create_publisher(JointState, '/hubo/vibration/open_loop',
+                self.vs = self.create_publisher(JointState, registry.VIBRATION_STATE, STREAM_QOS)
+                self.vo = self.create_publisher(JointState, registry.VIBRATION_OPEN_LOOP,
                                                 STREAM_QOS)
-                self.create_service(InjectDisturbance, '/hubo/vibration/inject_disturbance',
+                self.create_service(InjectDisturbance, registry.INJECT_DISTURBANCE,
                                     lambda req, res: res)
                 self.create_timer(0.01, self.tick)
             elif role == 'kinematics':
-                self.create_service(ComputeFK, '/hubo/compute_fk', lambda req, res: res)
-                self.create_service(SolveIK, '/hubo/solve_ik', lambda req, res: res)
+                self.create_service(ComputeFK, registry.COMPUTE_FK, lambda req, res: res)
+                self.create_service(SolveIK, registry.SOLVE_IK, lambda req, res: res)
             self.get_logger().info(f'standin {role} up')
 
         def publish_plan(self, motion='walk'):
@@ -101,7 +103,7 @@ def main():
                 self.vs.publish(msg)
                 self.vo.publish(msg)
 
-    run_node(Standin, args=sys.argv[1:])
+    run_node(Standin, args=sys.argv[1:], placeholder=placeholder)
 
 
 if __name__ == '__main__':

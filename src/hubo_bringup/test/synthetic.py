@@ -1,6 +1,7 @@
 """A synthetic bag of the suite's topics, written with rosbags (for the bag and report tests)."""
 
 from hubo_bringup.bag import BagWriter, make_typestore, qos
+from hubo_description import registry
 import numpy as np
 
 RATE_HZ = 100.0
@@ -9,7 +10,7 @@ T0_S = 1_700_000_000
 
 def names():
     """Return the suite's 12 joint names."""
-    from hubo_kinematics.model import load_model
+    from hubo_description.model import load_model
     return list(load_model().joint_names)
 
 
@@ -63,29 +64,29 @@ def write_bag(path, duration=4.0, store=None, events=False):
             counts[topic] = counts.get(topic, 0) + 1
         if events:
             String = store.types['std_msgs/msg/String']
-            put('/hubo/bringup/motion', 'std_msgs/msg/String', String('walk'), 0.0)
-            put('/hubo/bringup/motion', 'std_msgs/msg/String', String('stand'), duration / 2)
+            put(registry.BRINGUP_MOTION, 'std_msgs/msg/String', String('walk'), 0.0)
+            put(registry.BRINGUP_MOTION, 'std_msgs/msg/String', String('stand'), duration / 2)
         times = np.arange(0.0, 6.0 + 1e-9, 0.5)
         q = q_of(times)
         v = np.zeros_like(q)
         v[1:-1:2] = 0.1                     # zero velocity at t = 0, 1, 2, ... (pose boundaries)
-        put('/hubo/trajectory', 'trajectory_msgs/msg/JointTrajectory',
+        put(registry.TRAJECTORY, 'trajectory_msgs/msg/JointTrajectory',
             plan(store, 0.0, jn, times, q, v, 'walk'), 0.0, [latched])
-        put('/hubo/trajectory', 'trajectory_msgs/msg/JointTrajectory',
+        put(registry.TRAJECTORY, 'trajectory_msgs/msg/JointTrajectory',
             plan(store, duration / 2, jn, times[:3], q[:3], v[:3], 'stand'),
             duration / 2)
         for k in range(int(duration * RATE_HZ)):
             t = k / RATE_HZ
             qk = q_of(t)[0]
-            put('/joint_states', 'sensor_msgs/msg/JointState',
+            put(registry.JOINT_STATES, 'sensor_msgs/msg/JointState',
                 joint_state(store, t, jn, qk, np.zeros(12)), t, [qos(depth=1000)])
-            put('/hubo/joint_torques', 'sensor_msgs/msg/JointState',
+            put(registry.JOINT_TORQUES, 'sensor_msgs/msg/JointState',
                 joint_state(store, t, jn, qk, np.zeros(12), 10.0 * qk), t)
             hip = ['l_hip_roll', 'l_hip_pitch']
             decay = np.exp(-5.0 * t) * 0.01
-            put('/hubo/vibration/state', 'sensor_msgs/msg/JointState',
+            put(registry.VIBRATION_STATE, 'sensor_msgs/msg/JointState',
                 joint_state(store, t, hip, [decay, qk[2] + decay], [0.0, 0.0]), t)
-            put('/hubo/vibration/open_loop', 'sensor_msgs/msg/JointState',
+            put(registry.VIBRATION_OPEN_LOOP, 'sensor_msgs/msg/JointState',
                 joint_state(store, t, hip, [0.01 * np.cos(20 * t), qk[2] + 0.01 * np.cos(20 * t)],
                             [0, 0]), t)
     return counts

@@ -4,9 +4,10 @@ import doctest
 import importlib
 
 from hubo_bringup import bag as bagmod
-from hubo_bringup.bag import bag_summary, BagWriter, make_typestore, qos, read_messages, \
-    register_type
+from hubo_bringup.bag import (bag_summary, BagWriter, make_typestore, qos, read_messages,
+                              register_type)
 from hubo_bringup.report import pose_boundaries, Recording, write_report
+from hubo_description import registry
 import numpy as np
 import pytest
 from synthetic import joint_state, names, write_bag
@@ -27,9 +28,9 @@ def test_round_trip_values_types_and_metadata(tmp_path):
     topics, storage, version = bag_summary(path)
     assert storage == 'mcap' and version == 9
     assert {t: n for t, (_, n) in topics.items()} == counts
-    assert topics['/joint_states'][0] == 'sensor_msgs/msg/JointState'
-    assert topics['/hubo/trajectory'][0] == 'trajectory_msgs/msg/JointTrajectory'
-    msgs = [(t, m) for topic, t, m in read_messages(path, topics={'/joint_states'})]
+    assert topics[registry.JOINT_STATES][0] == 'sensor_msgs/msg/JointState'
+    assert topics[registry.TRAJECTORY][0] == 'trajectory_msgs/msg/JointTrajectory'
+    msgs = [(t, m) for topic, t, m in read_messages(path, topics={registry.JOINT_STATES})]
     assert len(msgs) == 100
     assert list(msgs[7][1].name) == names()
     assert msgs[7][1].header.stamp.nanosec == 70_000_000
@@ -38,9 +39,9 @@ def test_round_trip_values_types_and_metadata(tmp_path):
     assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap'
     assert meta['relative_file_paths'] == ['bag.mcap']
     by_topic = {t['topic_metadata']['name']: t for t in meta['topics_with_message_count']}
-    plan_qos = by_topic['/hubo/trajectory']['topic_metadata']['offered_qos_profiles']
+    plan_qos = by_topic[registry.TRAJECTORY]['topic_metadata']['offered_qos_profiles']
     assert plan_qos[0]['durability'] == 'transient_local' and plan_qos[0]['depth'] == 1
-    js = by_topic['/joint_states']['topic_metadata']
+    js = by_topic[registry.JOINT_STATES]['topic_metadata']
     assert js['offered_qos_profiles'][0]['durability'] == 'volatile'
     assert js['type_description_hash'].startswith('RIHS01_')
     assert meta['message_count'] == sum(counts.values())
@@ -54,11 +55,11 @@ def test_flush_puts_the_messages_on_disk_before_close(tmp_path):
     msg = joint_state(store, 1.0, names(), np.arange(12) * 0.01)
     raw = store.serialize_cdr(msg, 'sensor_msgs/msg/JointState')
     for k in range(50):
-        bag.write('/joint_states', 'sensor_msgs/msg/JointState', raw, 10**9 + k)
+        bag.write(registry.JOINT_STATES, 'sensor_msgs/msg/JointState', raw, 10**9 + k)
     assert mcap.stat().st_size == size0          # rosbags keeps a chunk in memory ...
     bag.flush()
     assert mcap.stat().st_size > size0 + 50 * len(raw)  # ... flush writes it out
-    assert bag.close() == {'/joint_states': 50}
+    assert bag.close() == {registry.JOINT_STATES: 50}
     assert len(list(read_messages(tmp_path / 'b'))) == 50
 
 
@@ -133,7 +134,7 @@ def test_report_without_vibration_notes_it(tmp_path):
     with BagWriter(tmp_path / 'b', store) as bag:
         for k in range(20):
             msg = joint_state(store, 0.01 * k, names(), np.zeros(12), np.zeros(12))
-            bag.write('/joint_states', 'sensor_msgs/msg/JointState',
+            bag.write(registry.JOINT_STATES, 'sensor_msgs/msg/JointState',
                       store.serialize_cdr(msg, 'sensor_msgs/msg/JointState'), 10**9 + k)
     index = write_report(tmp_path / 'b', tmp_path / 'r', direct=False)
     text = index.read_text()
@@ -143,21 +144,22 @@ def test_report_without_vibration_notes_it(tmp_path):
 
 def test_recover_the_flushed_part_of_an_unclosed_bag(tmp_path):
     import shutil
+
     from hubo_bringup.bag import recover_bag
     store = make_typestore()
     bag = BagWriter(tmp_path / 'live', store).create()
     raws = [store.serialize_cdr(joint_state(store, 0.01 * k, names(), np.full(12, k * 1e-3)),
                                 'sensor_msgs/msg/JointState') for k in range(40)]
     for k, raw in enumerate(raws[:30]):
-        bag.write('/joint_states', 'sensor_msgs/msg/JointState', raw, 10**9 + k)
+        bag.write(registry.JOINT_STATES, 'sensor_msgs/msg/JointState', raw, 10**9 + k)
     bag.flush()
     for k, raw in enumerate(raws[30:]):
-        bag.write('/joint_states', 'sensor_msgs/msg/JointState', raw, 2 * 10**9 + k)
+        bag.write(registry.JOINT_STATES, 'sensor_msgs/msg/JointState', raw, 2 * 10**9 + k)
     # What a SIGKILL leaves: the files as they are on disk now (no summary, no metadata.yaml).
     shutil.copytree(tmp_path / 'live', tmp_path / 'killed')
     bag.close()
     assert not (tmp_path / 'killed' / 'metadata.yaml').exists()
     counts = recover_bag(tmp_path / 'killed', tmp_path / 'recovered')
-    assert counts == {'/joint_states': 30}
+    assert counts == {registry.JOINT_STATES: 30}
     back = [m for _, _, m in read_messages(tmp_path / 'recovered')]
     assert [float(m.position[0]) for m in back] == [k * 1e-3 for k in range(30)]

@@ -11,7 +11,9 @@ from hubo_bringup.bag import bag_summary, flushed_log_times, read_messages
 from hubo_bringup.main import bag_path_for, build_parser, build_specs, main, standby_spec
 from hubo_bringup.single_process import node_factory
 from hubo_bringup.suite import NODES
-from hubo_kinematics.testing import EntryScriptRun, wait_for
+from hubo_bringup.testing import EntryScriptRun
+from hubo_common.testing import wait_for
+from hubo_description import registry
 import psutil
 import pytest
 
@@ -41,10 +43,10 @@ def test_duration_run_records_and_stops_by_itself(tmp_path):
     assert 'done playing' in run.text
     topics, storage, version = bag_summary(bag)
     assert (storage, version) == ('mcap', 9)
-    for topic in ('/joint_states', '/hubo/joint_torques', '/hubo/vibration/state',
-                  '/hubo/vibration/open_loop', '/hubo/trajectory', '/hubo/bringup/motion'):
+    for topic in (registry.JOINT_STATES, registry.JOINT_TORQUES, registry.VIBRATION_STATE,
+                  registry.VIBRATION_OPEN_LOOP, registry.TRAJECTORY, registry.BRINGUP_MOTION):
         assert topics.get(topic, (None, 0))[1] > 0, topics
-    events = [m.data for t, _, m in read_messages(bag, topics={'/hubo/bringup/motion'})]
+    events = [m.data for t, _, m in read_messages(bag, topics={registry.BRINGUP_MOTION})]
     assert events == ['walk']
 
 
@@ -75,7 +77,7 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
         assert run.wait_for('playing walk:', 30.0, after=t_again) is not None, run.text
         assert run.text.count('playing walk:') == 2, run.text
         # The stream came back (checked below): wait until the bag on disk holds it.
-        assert wait_for(lambda: sum(1 for t in flushed_log_times(bag, '/joint_states')
+        assert wait_for(lambda: sum(1 for t in flushed_log_times(bag, registry.JOINT_STATES)
                                     if t > t_kill + 0.5) > 50, 30.0, period=0.25), run.text
         children = psutil.Process(run.proc.pid).children(recursive=True)
         t_int = time.monotonic()
@@ -87,10 +89,10 @@ def test_sigkill_of_a_node_restarts_it_and_sigint_stops_cleanly(tmp_path):
     assert code == 0, run.text
     assert took < 8.0
     assert not [c for c in children if c.is_running() and c.status() != psutil.STATUS_ZOMBIE]
-    stamps = [t * 1e-9 for _, t, _ in read_messages(bag, topics={'/joint_states'})]
+    stamps = [t * 1e-9 for _, t, _ in read_messages(bag, topics={registry.JOINT_STATES})]
     assert stamps[0] < t_kill < stamps[-1]
     assert sum(1 for t in stamps if t > t_kill + 0.5) > 50   # the stream came back
-    events = [m.data for _, _, m in read_messages(bag, topics={'/hubo/bringup/motion'})]
+    events = [m.data for _, _, m in read_messages(bag, topics={registry.BRINGUP_MOTION})]
     assert events == ['walk', 'walk']
 
 

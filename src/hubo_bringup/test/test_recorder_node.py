@@ -7,8 +7,9 @@ import sys
 import time
 
 from hubo_bringup.bag import make_typestore, read_messages, salvage_messages
-from hubo_kinematics.ros_common import PLAN_QOS, STREAM_QOS
-from hubo_kinematics.testing import child_env, client_node, wait_for
+from hubo_common.ros import PLAN_QOS, STREAM_QOS
+from hubo_common.testing import child_env, client_node, wait_for
+from hubo_description import registry
 import pytest
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -26,7 +27,7 @@ def flushed_joint_states(mcap):
     except (OSError, ValueError):   # not created yet, or its header not written yet
         return []
     store = make_typestore()
-    ids = {cid for cid, (topic, _, _) in channels.items() if topic == '/joint_states'}
+    ids = {cid for cid, (topic, _, _) in channels.items() if topic == registry.JOINT_STATES}
     msgs = (store.deserialize_cdr(data, 'sensor_msgs/msg/JointState')
             for cid, _, data in messages if cid in ids)
     return [(m.header.frame_id, m.header.stamp.sec) for m in msgs]
@@ -42,13 +43,13 @@ def test_records_every_message_and_closes_on_sigint(ros, tmp_path):
     node, executor = ros
     bag = tmp_path / 'bag'
     names = [f'j{k}' for k in range(12)]
-    plan_pub = node.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
+    plan_pub = node.create_publisher(JointTrajectory, registry.TRAJECTORY, PLAN_QOS)
     plan = JointTrajectory(joint_names=names, points=[JointTrajectoryPoint(
         positions=[0.25] * 12)])
     plan_pub.publish(plan)              # before the recorder exists: latched
-    js_pub = node.create_publisher(JointState, '/joint_states', STREAM_QOS)
+    js_pub = node.create_publisher(JointState, registry.JOINT_STATES, STREAM_QOS)
     status = {}
-    node.create_subscription(String, '/hubo/recorder/status',
+    node.create_subscription(String, registry.RECORDER_STATUS,
                              lambda m: status.update(json.loads(m.data)), 10)
     proc = subprocess.Popen(
         [sys.executable, '-m', 'hubo_bringup.recorder', '--ros-args', '-p',
@@ -57,9 +58,9 @@ def test_records_every_message_and_closes_on_sigint(ros, tmp_path):
         stderr=subprocess.STDOUT, text=True)
     try:
         spin = lambda: executor.spin_once(timeout_sec=0.05)  # noqa: E731
-        recorded = lambda: status.get('counts', {}).get('/joint_states', 0)  # noqa: E731
+        recorded = lambda: status.get('counts', {}).get(registry.JOINT_STATES, 0)  # noqa: E731
         assert wait_for(lambda: js_pub.get_subscription_count() > 0, 20.0, spin)
-        assert wait_for(lambda: status.get('counts', {}).get('/hubo/trajectory') == 1, 20.0,
+        assert wait_for(lambda: status.get('counts', {}).get(registry.TRAJECTORY) == 1, 20.0,
                         spin), status
         # The count above is this side's view of the match; the recorder's reader may match
         # this writer later (and skip what was sent before). Warm-up messages until the
@@ -95,24 +96,24 @@ def test_records_every_message_and_closes_on_sigint(ros, tmp_path):
             proc.communicate()
     assert proc.returncode == 0, out
     assert f'bag: {n_warm + N_MESSAGES + 1} messages' in out
-    assert any(line.split() == ['/joint_states', str(n_warm + N_MESSAGES)]
+    assert any(line.split() == [registry.JOINT_STATES, str(n_warm + N_MESSAGES)]
                for line in out.splitlines())
     msgs = [(topic, m) for topic, _, m in read_messages(bag)]
-    js = [m for topic, m in msgs if topic == '/joint_states']
+    js = [m for topic, m in msgs if topic == registry.JOINT_STATES]
     # Every warm-up message from the first one received on, then every message.
     assert [m.header.stamp.sec for m in js if m.header.frame_id == WARM_UP] == \
         list(range(warm - n_warm, warm))
     js = [m for m in js if m.header.frame_id != WARM_UP]
     assert [m.header.stamp.sec for m in js] == [100 + k for k in range(N_MESSAGES)]
     assert js[-1].position[3] == pytest.approx((N_MESSAGES - 1) * 1e-3, abs=0.0)
-    plans = [m for topic, m in msgs if topic == '/hubo/trajectory']
+    plans = [m for topic, m in msgs if topic == registry.TRAJECTORY]
     assert len(plans) == 1 and plans[0].points[0].positions[0] == 0.25
     meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap'
     topics = {t['topic_metadata']['name']: t for t in meta['topics_with_message_count']}
-    offered = topics['/hubo/trajectory']['topic_metadata']['offered_qos_profiles'][0]
+    offered = topics[registry.TRAJECTORY]['topic_metadata']['offered_qos_profiles'][0]
     assert offered['durability'] == 'transient_local' and offered['reliability'] == 'reliable'
-    assert topics['/joint_states']['message_count'] == n_warm + N_MESSAGES
+    assert topics[registry.JOINT_STATES]['message_count'] == n_warm + N_MESSAGES
 
 
 def test_an_existing_bag_is_kept_and_the_next_free_path_used(tmp_path):

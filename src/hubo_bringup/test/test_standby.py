@@ -7,9 +7,10 @@ import sys
 import time
 
 from hubo_bringup.standby import parse_command
+from hubo_common.ros import SERVICE_QOS
+from hubo_common.testing import child_env, client_node, wait_for
+from hubo_description import registry
 from hubo_interfaces.srv import ComputeFK
-from hubo_kinematics.ros_common import SERVICE_QOS
-from hubo_kinematics.testing import child_env, client_node, wait_for
 import psutil
 import pytest
 from rclpy.parameter_client import AsyncParameterClient
@@ -60,7 +61,7 @@ def test_standby_becomes_the_node_it_is_told(ros):
         names = lambda: {n for n, _ in node.get_node_names_and_namespaces()}  # noqa: E731
         placeholder = f'_hubo_standby_{proc.pid}'
         assert wait_for(lambda: placeholder in names(), 10.0, spin), names()
-        client = node.create_client(ComputeFK, '/hubo/compute_fk', qos_profile=SERVICE_QOS)
+        client = node.create_client(ComputeFK, registry.COMPUTE_FK, qos_profile=SERVICE_QOS)
         proc.stdin.write(json.dumps({'cmd': NODE_CMD}) + '\n')
         proc.stdin.close()
         t_sent = time.monotonic()

@@ -2,9 +2,9 @@
 A warm standby stops as cleanly as a node: waiting, and after it became a streaming node.
 
 The standby (``python -m hubo_bringup.standby``) installs the suite's stop handlers itself and
-initialises rclpy before it becomes a node (``run_node`` through ``adopt_standby``), so it must
+initialises rclpy before it becomes a node (``run_node``'s ``placeholder`` hook), so it must
 behave as a node started cold: SIGINT or SIGTERM give exit code 0 and no output line with
-'FATAL', 'Traceback' or 'Exception in' (hubo_kinematics.shutdown.UNCLEAN_MARKS). Here it
+'FATAL', 'Traceback' or 'Exception in' (hubo_common.shutdown.UNCLEAN_MARKS). Here it
 becomes the vibration node streaming its state at 1 kHz (a timer callback that publishes, as
 in the stop that was seen unclean), and gets the signal while it streams; each signal REPEATS
 times (the unclean stop was intermittent).
@@ -16,9 +16,10 @@ import subprocess
 import sys
 import time
 
-from hubo_kinematics.ros_common import STREAM_QOS
-from hubo_kinematics.shutdown import unclean_lines
-from hubo_kinematics.testing import child_env, client_node, wait_for
+from hubo_common.ros import STREAM_QOS
+from hubo_common.shutdown import unclean_lines
+from hubo_common.testing import child_env, client_node, wait_for
+from hubo_description import registry
 import pytest
 from sensor_msgs.msg import JointState
 
@@ -60,7 +61,7 @@ def finish(proc, signum, busy):
 def test_a_standby_that_became_a_streaming_node_stops_cleanly(ros, signum, repeat):
     node, executor = ros
     got = []
-    sub = node.create_subscription(JointState, '/hubo/vibration/state', got.append,
+    sub = node.create_subscription(JointState, registry.VIBRATION_STATE, got.append,
                                    STREAM_QOS)
     spin = lambda: executor.spin_once(timeout_sec=0.01)  # noqa: E731
     proc = start_standby()

@@ -3,7 +3,7 @@
 import xml.etree.ElementTree as ET
 
 from hubo_bringup.suite import child_environment
-from hubo_kinematics import dds
+from hubo_common import dds
 
 NS = {'d': 'http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles'}
 

@@ -15,13 +15,13 @@ import collections
 import enum
 import time
 
+from hubo_common.ros import (duration_to_seconds, header_stamp, joint_trajectory_bytes, PLAN_QOS,
+                             restamped, run_node, STAMP_BYTES, stream_executor, STREAM_QOS)
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.plan import Plan, PlanError
 from hubo_dynamics.rnea import LegDynamics, rnea_fast, rnea_robot
-from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import (duration_to_seconds, header_stamp,
-                                        joint_trajectory_bytes, PLAN_QOS, restamped, run_node,
-                                        STAMP_BYTES, stream_executor, STREAM_QOS)
 import numpy as np
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 from rclpy.node import Node
@@ -75,14 +75,15 @@ class DynamicsNode(Node):
         self._apply({p: self.get_parameter(p).value for p in self._parameter_names()})
         self.add_post_set_parameters_callback(lambda params: self._apply(
             {p: self.get_parameter(p).value for p in self._parameter_names()}))
-        self._torque_pub = self.create_publisher(JointState, '/hubo/joint_torques', STREAM_QOS)
-        self._plan_pub = self.create_publisher(JointTrajectory, '/hubo/trajectory_torques',
+        self._torque_pub = self.create_publisher(JointState, registry.JOINT_TORQUES, STREAM_QOS)
+        self._plan_pub = self.create_publisher(JointTrajectory, registry.TRAJECTORY_TORQUES,
                                                PLAN_QOS)
         # Raw: a looping motion republishes the same plan at every pass, restamped; such a
         # plan is recognised by its bytes, and its torques are not computed again.
-        self.create_subscription(JointTrajectory, '/hubo/trajectory', self._on_plan, PLAN_QOS,
+        self.create_subscription(JointTrajectory, registry.TRAJECTORY, self._on_plan, PLAN_QOS,
                                  raw=True)
-        self.create_subscription(JointState, '/joint_states', self._on_joint_state, STREAM_QOS)
+        self.create_subscription(JointState, registry.JOINT_STATES, self._on_joint_state,
+                                 STREAM_QOS)
 
     @staticmethod
     def _parameter_names():
@@ -105,7 +106,7 @@ class DynamicsNode(Node):
     def _apply(self, p):
         self._gravity = float(p['gravity'])
         self._legs = {side: LegDynamics.from_leg(self._model.leg(side), p[f'link_masses_{side}'])
-                      for side in ('left', 'right')}
+                      for side in registry.LEGS}
         self._source = AccelerationSource(p['acceleration_source'])
         self._diff = FilteredDifferentiator(len(self._names), p['filter_time_constant'])
         self._tolerances = (p['plan_position_tolerance'], p['plan_velocity_tolerance'])
@@ -211,9 +212,10 @@ class DynamicsNode(Node):
         self.get_logger().info(f'plan of {len(times)} points, {plan.duration:.3f} s: torques out')
 
 
-def main(args=None):
-    """Console script ``dynamics_node``."""
-    run_node(DynamicsNode, args=args, executor_factory=stream_executor)
+def main(args=None, placeholder=None):
+    """Console script ``dynamics_node`` (``placeholder``: as ``hubo_common.ros.run_node``'s)."""
+    run_node(DynamicsNode, args=args, executor_factory=stream_executor,
+             placeholder=placeholder)
 
 
 if __name__ == '__main__':

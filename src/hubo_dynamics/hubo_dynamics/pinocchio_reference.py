@@ -1,13 +1,13 @@
 """
 Pinocchio model of one leg built straight from the model YAML: the tests' and bench's reference.
 
-A code path separate from :mod:`hubo_dynamics.rnea` and ``hubo_kinematics.model``: it reads the
+A code path separate from :mod:`hubo_dynamics.rnea` and ``hubo_description.model``: it reads the
 raw YAML itself, places revolute-Z joints with pinocchio ``SE3`` products of the raw DH numbers
 and builds the link inertias with ``pin.Inertia.FromCylinder`` (cylinder along z) rotated onto the
 link axis. Only the tests and ``bench/dynamics`` import it (pinocchio is a test dependency).
 """
 
-from hubo_kinematics.model import default_model_path
+from hubo_description.model import default_model_path
 import numpy as np
 import pinocchio as pin
 import yaml

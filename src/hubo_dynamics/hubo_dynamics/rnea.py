@@ -32,7 +32,8 @@ Units: q [rad], qd [rad/s], qdd [rad/s^2], gravity [m/s^2], tau [N m].
 from dataclasses import dataclass, field, replace
 import math
 
-from hubo_kinematics.model import load_model
+from hubo_description import registry
+from hubo_description.model import load_model
 import numpy as np
 
 N_LINKS = 6
@@ -139,7 +140,7 @@ def rnea(leg, q, qd, qdd, gravity=None):
     ``g sin(0.5) 5*0.175 = 4.113864``; yaw and the roll joints (axes in the plane of the tilt)
     carry nothing.
 
-    >>> from hubo_kinematics.model import load_model
+    >>> from hubo_description.model import load_model
     >>> tau = rnea(load_model().leg('right'), [0, 0, 0.5, 0, 0, 0], [0] * 6, [0] * 6)
     >>> [round(float(t), 6) + 0.0 for t in tau]
     [0.0, 0.0, 73.682824, 28.265769, 4.113864, 0.0]
@@ -243,7 +244,7 @@ def rnea_batch(leg, Q, QD, QDD, gravity=None):
     Same recursion, constants and units as :func:`rnea`; each link costs a fixed number of numpy
     operations on (N,) arrays. 1-D inputs (6,) are taken as N = 1 and give a (1, 6) result.
 
-    >>> from hubo_kinematics.model import load_model
+    >>> from hubo_description.model import load_model
     >>> leg = load_model().leg('right')
     >>> tau = rnea_batch(leg, [[0, 0, 0.5, 0, 0, 0], [0] * 6], [[0] * 6] * 2, [[0] * 6] * 2)
     >>> np.round(tau[:, 2:5], 6).tolist()
@@ -272,7 +273,7 @@ def rnea_fast(leg, q, qd, qdd, gravity=None):
     (see bench/dynamics), which is what a 1 kHz stream needs. Same arguments and units as
     :func:`rnea`.
 
-    >>> from hubo_kinematics.model import load_model
+    >>> from hubo_description.model import load_model
     >>> tau = rnea_fast(load_model().leg('right'), [0, 0, 0.5, 0, 0, 0], [0] * 6, [0] * 6)
     >>> round(float(tau[2]), 6)
     73.682824
@@ -416,7 +417,7 @@ def robot_dynamics(model, link_masses=None):
     """
     link_masses = link_masses or {}
     return {name: LegDynamics.from_leg(model.leg(name), link_masses.get(name))
-            for name in ('left', 'right')}
+            for name in registry.LEGS}
 
 
 def rnea_robot(model, Q, QD, QDD, gravity=None, legs=None):
@@ -427,7 +428,7 @@ def rnea_robot(model, Q, QD, QDD, gravity=None, legs=None):
     ``legs``: precomputed :func:`robot_dynamics` (default: from the model file). Gravity default:
     ``model.gravity``. (12,) inputs give a (1, 12) result.
 
-    >>> from hubo_kinematics.model import load_model
+    >>> from hubo_description.model import load_model
     >>> q = [0, 0, 0.5, 0, 0, 0] + [0, 0, -0.5, 0, 0, 0]
     >>> np.round(rnea_robot(load_model(), q, [0] * 12, [0] * 12)[0, [2, 8]], 6).tolist()
     [73.682824, -73.682824]
@@ -442,7 +443,7 @@ def rnea_robot(model, Q, QD, QDD, gravity=None, legs=None):
             raise DynamicsInputError(f'{name} must have shape (N, 12), got {x.shape}')
         arrays.append(x)
     parts = []
-    for k, name in enumerate(('left', 'right')):
+    for k, name in enumerate(registry.LEGS):
         cols = slice(k * N_LINKS, (k + 1) * N_LINKS)
         parts.append(rnea_batch(legs[name], *(x[:, cols] for x in arrays), gravity=g))
     return np.concatenate(parts, axis=1)
@@ -458,7 +459,7 @@ def mechanical_energy(leg, Q, QD, gravity=None):
     the COMs hang 0.23, 0.6935, 0.927 and 1.102 m below the hip:
     ``V = -g (12*0.23 + 8*0.6935 + 2*0.927 + 5*1.102) = -153.6898`` J.
 
-    >>> from hubo_kinematics.model import load_model
+    >>> from hubo_description.model import load_model
     >>> kin, pot = mechanical_energy(load_model().leg('right'), [0] * 6, [0] * 6)
     >>> round(float(kin[0]), 9), round(float(pot[0]), 4)
     (0.0, -153.6898)

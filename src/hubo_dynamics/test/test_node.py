@@ -3,12 +3,13 @@
 import struct
 
 from builtin_interfaces.msg import Duration, Time
+from hubo_common.ros import PLAN_QOS, seconds_to_duration, STREAM_QOS
+from hubo_common.testing import client_node, node_process, wait_for
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.node import DynamicsNode
 from hubo_dynamics.rnea import rnea_robot
-from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import PLAN_QOS, seconds_to_duration, STREAM_QOS
-from hubo_kinematics.testing import client_node, node_process, wait_for
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
@@ -67,10 +68,10 @@ def test_node_end_to_end(ros):
     plan_q, plan_qd, plan_qdd = (np.array(x) for x in zip(*(state(t) for t in times)))
 
     torques, plans = [], []
-    node.create_subscription(JointState, '/hubo/joint_torques', torques.append, STREAM_QOS)
-    node.create_subscription(JointTrajectory, '/hubo/trajectory_torques', plans.append, PLAN_QOS)
-    plan_pub = node.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
-    js_pub = node.create_publisher(JointState, '/joint_states', STREAM_QOS)
+    node.create_subscription(JointState, registry.JOINT_TORQUES, torques.append, STREAM_QOS)
+    node.create_subscription(JointTrajectory, registry.TRAJECTORY_TORQUES, plans.append, PLAN_QOS)
+    plan_pub = node.create_publisher(JointTrajectory, registry.TRAJECTORY, PLAN_QOS)
+    js_pub = node.create_publisher(JointState, registry.JOINT_STATES, STREAM_QOS)
 
     def spin():
         executor.spin_once(timeout_sec=0.05)

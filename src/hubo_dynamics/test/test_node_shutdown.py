@@ -3,7 +3,7 @@ The node as a process stops cleanly on SIGINT and on SIGTERM while it streams to
 
 This test feeds /joint_states at about 1 kHz and the node answers each sample on
 /hubo/joint_torques; the signal comes while both go on. Clean: exit code 0 and no output line
-with 'FATAL', 'Traceback' or 'Exception in' (hubo_kinematics.shutdown.UNCLEAN_MARKS). The
+with 'FATAL', 'Traceback' or 'Exception in' (hubo_common.shutdown.UNCLEAN_MARKS). The
 failure was intermittent (a subscription callback published after rclpy's signal handler had
 shut the context down; the EventsExecutor logged it as FATAL), so every signal is tried REPEATS
 times.
@@ -11,10 +11,11 @@ times.
 
 import signal
 
-from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import STREAM_QOS
-from hubo_kinematics.shutdown import unclean_lines
-from hubo_kinematics.testing import client_node, signal_while_running
+from hubo_common.ros import STREAM_QOS
+from hubo_common.shutdown import unclean_lines
+from hubo_common.testing import client_node, signal_while_running
+from hubo_description import registry
+from hubo_description.model import load_model
 import pytest
 from sensor_msgs.msg import JointState
 
@@ -34,8 +35,8 @@ def ros():
 def test_a_signal_while_streaming_stops_the_node_cleanly(ros, signum, repeat):
     node, executor = ros
     torques = []
-    sub = node.create_subscription(JointState, '/hubo/joint_torques', torques.append, STREAM_QOS)
-    pub = node.create_publisher(JointState, '/joint_states', STREAM_QOS)
+    sub = node.create_subscription(JointState, registry.JOINT_TORQUES, torques.append, STREAM_QOS)
+    pub = node.create_publisher(JointState, registry.JOINT_STATES, STREAM_QOS)
     msg = JointState(name=list(load_model().joint_names), position=[0.1] * 12,
                      velocity=[0.0] * 12)
 

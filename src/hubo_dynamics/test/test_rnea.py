@@ -2,17 +2,18 @@
 
 import doctest
 
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_dynamics import rnea as rnea_module
 from hubo_dynamics.pinocchio_reference import build_leg_model, rnea_loop
 from hubo_dynamics.rnea import (DynamicsInputError, LegDynamics, mechanical_energy, rnea,
                                 rnea_batch, rnea_fast, rnea_robot, robot_dynamics)
-from hubo_kinematics.model import load_model
 import numpy as np
 import pinocchio as pin
 import pytest
 
 EXACT = 1e-9  # N m: agreement of two exact computations
-LEGS = ('left', 'right')
+LEGS = registry.LEGS
 
 
 @pytest.fixture(scope='module')

@@ -20,47 +20,13 @@ Extending: a subcommand is a function ``register(subparsers)`` that adds a parse
 import argparse
 from importlib import metadata
 import math
-import os
 import sys
+
+from hubo_common.services import call_service, ServiceUnavailable
+from hubo_description import registry
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_NO_SERVICE = 0, 1, 2, 3
 ENTRY_POINT_GROUP = 'hubo.cli'
-
-
-class ServiceUnavailable(RuntimeError):
-    """The service did not appear, or did not answer, in time."""
-
-
-def call_service(srv_type, name, request, wait_timeout=10.0, call_timeout=30.0):
-    """
-    Call service ``name`` once from a short-lived node; return the response.
-
-    Raises ServiceUnavailable when the service is not found within ``wait_timeout`` [s] or does
-    not answer within ``call_timeout`` [s].
-    """
-    import rclpy
-
-    from .ros_common import client_executor, SERVICE_QOS, wait_for_future
-
-    rclpy.init()
-    node = rclpy.create_node(f'hubo_cli_{os.getpid()}')
-    executor = client_executor()
-    executor.add_node(node)
-    try:
-        client = node.create_client(srv_type, name, qos_profile=SERVICE_QOS)
-        if not client.wait_for_service(timeout_sec=wait_timeout):
-            raise ServiceUnavailable(
-                f'service {name} not available after {wait_timeout:g} s: is the node running '
-                f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")})?')
-        future = client.call_async(request)
-        if not wait_for_future(executor, future, call_timeout):
-            raise ServiceUnavailable(f'service {name} did not answer within {call_timeout:g} s')
-        return future.result()
-    finally:
-        executor.remove_node(node)
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
 
 
 def _yaml_list(values, digits=9):
@@ -74,7 +40,7 @@ def _yaml_str(text):
 def _fk(args):
     from hubo_interfaces.srv import ComputeFK
     request = ComputeFK.Request(leg=args.leg, joint_positions=args.q, frame_id=args.frame)
-    resp = call_service(ComputeFK, '/hubo/compute_fk', request, args.wait)
+    resp = call_service(ComputeFK, registry.COMPUTE_FK, request, args.wait)
     pose = resp.foot_pose.pose
     print(f'success: {str(resp.success).lower()}')
     print(f'message: {_yaml_str(resp.message)}')
@@ -97,7 +63,7 @@ def _ik(args):
     target.point.x, target.point.y, target.point.z = args.xyz
     request = SolveIK.Request(leg=args.leg, target=target, seed=args.seed or [],
                               method=args.method, timeout=args.ik_timeout)
-    resp = call_service(SolveIK, '/hubo/solve_ik', request, args.wait)
+    resp = call_service(SolveIK, registry.SOLVE_IK, request, args.wait)
     print(f'success: {str(resp.success).lower()}')
     print(f'message: {_yaml_str(resp.message)}')
     if len(resp.joint_positions):
@@ -112,7 +78,7 @@ def _ik(args):
 
 def _workspace(args):
     from .workspace import plot_workspace
-    legs = ('left', 'right') if args.leg == 'both' else (args.leg,)
+    legs = registry.LEGS if args.leg == 'both' else (args.leg,)
     out = plot_workspace(args.out, legs=legs, n=args.n, rng=args.rng_seed)
     print(f'wrote: {out}')
     return EXIT_OK

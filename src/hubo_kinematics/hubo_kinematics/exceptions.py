@@ -1,17 +1,14 @@
 """
 Exceptions of the kinematics core (pure Python, no ROS).
 
-All derive from :class:`KinematicsError`. ``InvalidRequest`` is also a ``ValueError`` so that
-callers that already catch ``ValueError`` for bad input keep working.
+All derive from :class:`KinematicsError` (:mod:`hubo_description.errors`, with
+``InvalidRequest``, which the model and frames raise too). An IK that runs out of time is not
+an unreachable target: ``IKTimeout`` is a sibling of ``UnreachableTarget``, not a subclass.
 """
 
+from hubo_description.errors import InvalidRequest, KinematicsError
 
-class KinematicsError(Exception):
-    """Base class of every error raised by the kinematics core."""
-
-
-class InvalidRequest(KinematicsError, ValueError):
-    """The request itself is malformed: unknown leg or frame, wrong shape, NaN/inf, bad seed."""
+__all__ = ['IKTimeout', 'InvalidRequest', 'KinematicsError', 'UnreachableTarget']
 
 
 class UnreachableTarget(KinematicsError):
@@ -30,5 +27,14 @@ class UnreachableTarget(KinematicsError):
         self.result = result
 
 
-class IKTimeout(UnreachableTarget):
-    """The time budget ran out before the solver met the tolerance (target may be reachable)."""
+class IKTimeout(KinematicsError):
+    """
+    The time budget ran out before the solver met the tolerance (the target may be reachable).
+
+    Fields as :class:`UnreachableTarget`: ``position_error`` [m] and ``result`` (best found).
+    """
+
+    def __init__(self, message, position_error=float('nan'), result=None):
+        super().__init__(message)
+        self.position_error = position_error
+        self.result = result

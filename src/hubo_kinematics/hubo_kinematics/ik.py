@@ -46,11 +46,11 @@ from dataclasses import dataclass, field
 import math
 import time
 
+from hubo_description.model import load_model
 import numpy as np
 
 from .exceptions import IKTimeout, InvalidRequest, UnreachableTarget
 from .kinematics import as_joint_array, foot_position, get_leg
-from .model import load_model
 from .scalar import scalar_leg as _fast
 
 METHOD_ROBUST = 'robust'
@@ -111,8 +111,8 @@ class IKResult:
     target: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
-def default_seed(leg=None, model=None):
-    """Return the default IK seed (6,) [rad]: the model's named pose ``ik_seed``."""
+def default_seed(model=None):
+    """Return the default IK seed (6,) [rad] of either leg: the model's named pose ``ik_seed``."""
     return np.array((model or load_model()).named_poses[DEFAULT_SEED_POSE], dtype=float)
 
 
@@ -130,7 +130,7 @@ def _check_target(target):
 
 def _check_seed(leg, seed, model):
     if seed is None or (not np.isscalar(seed) and len(seed) == 0):
-        return default_seed(leg, model)
+        return default_seed(model)
     seed = as_joint_array(seed, 'seed')
     if seed.shape != (6,):
         raise InvalidRequest(f'seed must be 6 joint values, got shape {seed.shape}')
@@ -167,7 +167,7 @@ def _check_reach(leg, target, tol):
 def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
              timeout=DEFAULT_TIMEOUT, max_iterations=DEFAULT_MAX_ITERATIONS,
              paper_steps=DEFAULT_PAPER_STEPS, rng=None, path_duration=DEFAULT_PATH_DURATION,
-             model=None):
+             model=None, clock=time.perf_counter):
     """
     Solve the foot-tip position IK of ``leg`` for ``target_dh`` (3,) [m] in dh_base.
 
@@ -182,6 +182,8 @@ def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
         paper_steps: number of steps N of the paper method (dt = T/N).
         rng: numpy Generator or int seed for the restarts (default: seed 0, reproducible).
         path_duration: T [s] of the paper straight line; time span of the returned path.
+        clock: the time source [s] of ``timeout`` and ``IKResult.solve_time`` (the caller's:
+            a node passes its wall clock, a test a fake one).
         model: RobotModel (default :func:`load_model`).
 
     Result:
@@ -191,7 +193,7 @@ def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
         InvalidRequest: bad leg, shapes, NaN/inf, seed outside the limits, bad method/options.
         UnreachableTarget: the target is beyond the leg's reach (both methods), or (robust) no
             in-limit solution within ``tol`` was found; the message gives the best distance [m].
-            IKTimeout (a subclass) when the time budget ran out first.
+        IKTimeout: (robust) the time budget ran out before the tolerance was met.
 
     """
     model = model or load_model()
@@ -205,7 +207,7 @@ def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
     _check_reach(leg, target, tol)
     if method == METHOD_PAPER:
         _check_positive('paper_steps', paper_steps, integer=True)
-        return solve_ik_paper(leg, target, seed, paper_steps, path_duration, tol)
+        return solve_ik_paper(leg, target, seed, paper_steps, path_duration, tol, clock)
     _check_positive('tol', tol)
     _check_positive('timeout', timeout)
     _check_positive('max_iterations', max_iterations, integer=True)
@@ -215,18 +217,19 @@ def solve_ik(leg, target_dh, seed=None, method=METHOD_ROBUST, tol=DEFAULT_TOL,
         rng = DEFAULT_RNG_SEED if rng is None else int(rng)
     elif not isinstance(rng, np.random.Generator):
         rng = np.random.default_rng(rng)
-    return _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_duration)
+    return _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_duration,
+                         clock)
 
 
 def solve_ik_paper(leg, target, seed, steps=DEFAULT_PAPER_STEPS,
-                   duration=DEFAULT_PATH_DURATION, tol=DEFAULT_TOL):
+                   duration=DEFAULT_PATH_DURATION, tol=DEFAULT_TOL, clock=time.perf_counter):
     """
     Run the report's open-loop inverse-Jacobian scheme (section C).
 
     ``theta_{k+1} = theta_k + dt pinv(J(theta_k)) (Pd - P0)/T`` for k = 0..N-1, dt = T/N.
     No feedback, no limits: the result's position_error and within_limits say how it went.
     """
-    t0 = time.perf_counter()
+    t0 = clock()
     leg = get_leg(leg)
     fast = _fast(leg)
     q = [float(v) for v in seed]
@@ -247,11 +250,11 @@ def solve_ik_paper(leg, target, seed, steps=DEFAULT_PAPER_STEPS,
     return IKResult(q=q, path=path, time=np.linspace(0.0, duration, steps + 1),
                     position_error=error, iterations=steps, method=METHOD_PAPER,
                     within_limits=inside, success=bool(error <= tol and inside),
-                    solve_time=time.perf_counter() - t0, target=np.array(target, dtype=float))
+                    solve_time=clock() - t0, target=np.array(target, dtype=float))
 
 
-def _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_duration):
-    t_start = time.perf_counter()
+def _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_duration, clock):
+    t_start = clock()
     fast = _fast(leg)
     tx, ty, tz = (float(v) for v in target)
     lower, upper = fast.lower, fast.upper
@@ -281,7 +284,7 @@ def _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_dur
                         and err2 > STALL_RATIO * STALL_RATIO * history[-STALL_WINDOW - 1]
                         and err2 > 1e4 * tol2)):
                 break
-            if (iterations & 7) == 7 and time.perf_counter() > deadline:
+            if (iterations & 7) == 7 and clock() > deadline:
                 timed_out = True
                 break
             # Null-space pull toward the seed (only while far from the target: the last
@@ -316,7 +319,7 @@ def _solve_robust(leg, target, seed, tol, timeout, max_iterations, rng, path_dur
         q=q_best, path=path, time=np.arange(len(path)) * (path_duration / max(1, len(path) - 1)),
         position_error=error, iterations=iterations, method=METHOD_ROBUST,
         within_limits=inside, success=error <= tol,
-        restarts=restarts, solve_time=time.perf_counter() - t_start, target=np.array(target))
+        restarts=restarts, solve_time=clock() - t_start, target=np.array(target))
     if error <= tol:
         return result
     where = (f'closest in-limit foot position found is {error:.6f} m away (tolerance {tol:g} m) '
@@ -394,9 +397,3 @@ def _robust_path(seed, iterates):
     n = max(1, int(math.ceil(gap / PATH_SEGMENT_STEP)))
     s = np.linspace(0.0, 1.0, n + 1)[:-1, None]
     return np.vstack([seed + s * (iterates[0] - seed), iterates])
-
-
-def sample_workspace(leg, n, rng=None):
-    """Foot-tip positions (n, 3) [m] in dh_base of random in-limit configurations (Fig. 3)."""
-    from .workspace import sample_workspace as _sample
-    return _sample(leg, n, rng)

@@ -5,10 +5,10 @@ Craig's modified DH convention, rows read from the model file:
 ``T_{i-1,i} = RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(theta_i) TransZ(d_i)`` with
 ``theta_i = theta_offset_i + q_i`` for the six joints and frame 7 (the foot tip) fixed
 (theta_7 = theta_offset_7). All results are in frame 0 = ``dh_base`` (x left, y backward, z up);
-use :mod:`hubo_kinematics.frames` for ``base_link``.
+use :mod:`hubo_description.frames` for ``base_link``.
 
 Every function takes ``leg`` as ``'left'``/``'right'`` or a
-:class:`~hubo_kinematics.model.LegModel` and ``q`` [rad] of shape (..., 6) in DH order
+:class:`~hubo_description.model.LegModel` and ``q`` [rad] of shape (..., 6) in DH order
 (hip_yaw, hip_roll, hip_pitch, knee_pitch, ankle_pitch, ankle_roll), and is vectorised over the
 leading dimensions.
 
@@ -18,10 +18,10 @@ For example, at q = 0 the left foot tip is 0.125 m left of the origin and 1.277 
 [0.125, 0.0, -1.277]
 """
 
+from hubo_description.model import LegModel, load_model
 import numpy as np
 
 from .exceptions import InvalidRequest
-from .model import LegModel, load_model
 
 N_JOINTS = 6
 N_FRAMES = 8  # frames 0..7 (0 = dh_base, 7 = foot tip)

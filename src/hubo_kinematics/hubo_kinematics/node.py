@@ -26,7 +26,7 @@ request is bounded by its timeout (robust) or step count (paper). The EventsExec
 round-trip latency of the SingleThreadedExecutor here; it is spun with a finite timeout.
 
 Per request, the shell does no numpy and no parameter lookups: the scalar kinematics
-(:mod:`hubo_kinematics.scalar`) and the scalar frame changes of :mod:`hubo_kinematics.frames`
+(:mod:`hubo_kinematics.scalar`) and the scalar frame changes of :mod:`hubo_description.frames`
 (the same numbers as the array functions), parameter values kept current by a callback, and
 the response's own messages filled in place (``bench/load_services --single`` compares the round
 trips with a trivial service's and with the same answers replayed by a server that computes
@@ -35,6 +35,10 @@ nothing).
 
 import math
 
+from hubo_common.ros import duration_parts, NS_PER_S, run_node, SERVICE_QOS
+from hubo_description import frames, registry
+from hubo_description.model import load_model
+from hubo_description.registry import FRAME_BASE_LINK, FRAME_DH_BASE
 from hubo_interfaces.srv import ComputeFK, SolveIK
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -43,11 +47,9 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from trajectory_msgs.msg import JointTrajectoryPoint
 
-from . import frames, ik
-from .exceptions import InvalidRequest, KinematicsError, UnreachableTarget
+from . import ik
+from .exceptions import IKTimeout, InvalidRequest, KinematicsError, UnreachableTarget
 from .kinematics import get_leg
-from .model import FRAME_BASE_LINK, FRAME_DH_BASE, load_model
-from .ros_common import duration_parts, NS_PER_S, run_node, SERVICE_QOS
 from .scalar import scalar_leg
 
 # name: (default, description, (min, max)); integers when the default is an int.
@@ -91,9 +93,9 @@ class KinematicsNode(Node):
         self._params = {}
         self._cache_parameters()
         self.add_post_set_parameters_callback(self._cache_parameters)
-        self.create_service(ComputeFK, '/hubo/compute_fk', self._guarded(self._compute_fk),
+        self.create_service(ComputeFK, registry.COMPUTE_FK, self._guarded(self._compute_fk),
                             qos_profile=SERVICE_QOS)
-        self.create_service(SolveIK, '/hubo/solve_ik', self._guarded(self._solve_ik),
+        self.create_service(SolveIK, registry.SOLVE_IK, self._guarded(self._solve_ik),
                             qos_profile=SERVICE_QOS)
         self.get_logger().info('serving /hubo/compute_fk and /hubo/solve_ik')
 
@@ -198,7 +200,7 @@ def ik_answer(request, response, model, transforms, params):
             path_duration=params['path_duration'], model=model)
         response.success = True
         response.message = _summary(result)
-    except UnreachableTarget as exc:
+    except (UnreachableTarget, IKTimeout) as exc:
         result = exc.result
         response.success, response.message = False, str(exc)
         response.position_error = float(exc.position_error)
@@ -247,9 +249,10 @@ def _summary(result):
     return text + f' (open loop, not corrected); its path {limits} the joint limits'
 
 
-def main(args=None):
-    """Console script ``kinematics_node``."""
-    run_node(KinematicsNode, args=args, executor_factory=EventsExecutor)
+def main(args=None, placeholder=None):
+    """Console script ``kinematics_node`` (``placeholder``: as ``hubo_common.ros.run_node``'s)."""
+    run_node(KinematicsNode, args=args, executor_factory=EventsExecutor,
+             placeholder=placeholder)
 
 
 if __name__ == '__main__':

@@ -12,10 +12,9 @@ Imports pinocchio lazily (a test dependency).
 
 import math
 
+from hubo_description.model import default_model_path
 import numpy as np
 import yaml
-
-from .model import default_model_path
 
 FOOT_FRAME = 'foot_tip'
 

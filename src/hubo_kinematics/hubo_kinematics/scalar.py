@@ -7,7 +7,7 @@ this hand-unrolled frame recursion instead (same modified-DH rows, same results 
 Rotation and translation of each row are applied to the running frame's axes directly:
 ``RotX(alpha) TransX(a)`` then ``RotZ(theta)`` then ``TransZ(d)``.
 
->>> from hubo_kinematics.model import load_model
+>>> from hubo_description.model import load_model
 >>> T, J = scalar_leg(load_model().leg('left')).pose_and_jacobian([0.0] * 6)
 >>> T[:3, 3].round(12).tolist()
 [0.125, 0.0, -1.277]

@@ -7,6 +7,7 @@ Pure numpy; the plot uses matplotlib's Agg backend (no display needed).
 (4, 3)
 """
 
+from hubo_description import registry
 import numpy as np
 
 from .kinematics import foot_position, get_leg
@@ -30,7 +31,7 @@ def sample_workspace(leg, n, rng=None, return_q=False):
     return (p, q) if return_q else p
 
 
-def plot_workspace(out_path, legs=('left', 'right'), n=20000, rng=0):
+def plot_workspace(out_path, legs=registry.LEGS, n=20000, rng=0):
     """Write a PNG of the sampled workspace (three projections in dh_base) to ``out_path``."""
     import matplotlib
     matplotlib.use('Agg')

@@ -1,6 +1,6 @@
 """Test configuration: a private, localhost-only DDS domain for this package's tests."""
 
-from hubo_kinematics.testing import isolate_ros_domain
+from hubo_common.testing import isolate_ros_domain
 
 isolate_ros_domain(11)
 

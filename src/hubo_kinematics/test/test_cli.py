@@ -3,8 +3,8 @@
 import subprocess
 import sys
 
+from hubo_common.testing import child_env
 from hubo_kinematics import cli
-from hubo_kinematics.testing import child_env
 
 
 def test_parses_negative_numbers_and_options():

@@ -5,8 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ['dds', 'frames', 'ik', 'kinematics', 'model', 'ros_common', 'scalar', 'shutdown',
-           'workspace']
+MODULES = ['ik', 'kinematics', 'sagittal', 'scalar', 'workspace']
 
 
 @pytest.mark.parametrize('name', MODULES)

@@ -1,14 +1,15 @@
 """Inverse kinematics: round trips, the report's demonstration, limits, bad input."""
 
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_kinematics import ik
 from hubo_kinematics.exceptions import IKTimeout, InvalidRequest, UnreachableTarget
 from hubo_kinematics.kinematics import foot_position, position_jacobian
-from hubo_kinematics.model import load_model
 from hubo_kinematics.workspace import sample_workspace
 import numpy as np
 import pytest
 
-LEGS = ('left', 'right')
+LEGS = registry.LEGS
 TOL = 1e-6
 DEMO_START = np.array([-0.125, 0.23, -1.21])   # report section C, right leg, dh_base [m]
 DEMO_GOAL = np.array([-0.5, -0.6, -0.5])
@@ -140,7 +141,19 @@ def test_unreachable_inside_the_sphere_but_not_within_limits():
 def test_timeout():
     with pytest.raises(IKTimeout, match='timeout') as info:
         ik.solve_ik('right', [-0.125, 0.0, 1.2], timeout=1e-3, max_iterations=10 ** 9)
-    assert isinstance(info.value, UnreachableTarget)
+    # Running out of time says nothing about reachability.
+    assert not isinstance(info.value, UnreachableTarget)
+    assert info.value.position_error > 0.0 and info.value.result is not None
+
+
+def test_timeout_follows_the_callers_clock():
+    """The budget is counted on the clock passed in: 1 s per reading runs out at once."""
+    ticks = iter(range(10 ** 6))
+    with pytest.raises(IKTimeout):
+        ik.solve_ik('right', [-0.125, 0.0, 1.2], timeout=5.0, max_iterations=10 ** 9,
+                    clock=lambda: float(next(ticks)))
+    frozen = ik.solve_ik('right', [-0.125, 0.2, -1.2], clock=lambda: 7.0)
+    assert frozen.success and frozen.solve_time == 0.0
 
 
 @pytest.mark.parametrize('kwargs, match', [
@@ -177,8 +190,6 @@ def test_sample_workspace_shapes_and_limits():
     assert p.shape == (1000, 3) and q.shape == (1000, 6)
     assert np.all(load_model().leg('left').within_limits(q))
     np.testing.assert_allclose(p, foot_position('left', q))
-    np.testing.assert_array_equal(ik.sample_workspace('left', 10, 3),
-                                  sample_workspace('left', 10, 3))
     # The foot never gets farther from its hip than the leg length (1.277 m).
     assert np.max(np.linalg.norm(p - [0.125, 0, 0], axis=1)) <= 1.277 + 1e-12
 

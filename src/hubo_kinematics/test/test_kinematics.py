@@ -1,14 +1,15 @@
 """FK and position Jacobian: pinocchio cross-check, finite differences, facts of Fig. 2."""
 
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_kinematics.exceptions import InvalidRequest
 from hubo_kinematics.kinematics import (dh_transform, foot_position, forward_kinematics,
                                         joint_axes, link_frames, position_jacobian)
-from hubo_kinematics.model import load_model
 from hubo_kinematics.pin_reference import PinLeg, raw_limits, raw_model
 import numpy as np
 import pytest
 
-LEGS = ('left', 'right')
+LEGS = registry.LEGS
 EXACT = 1e-12
 
 

@@ -6,12 +6,12 @@ import sys
 import time
 
 from geometry_msgs.msg import PointStamped
+from hubo_common.testing import child_env, node_process
+from hubo_description import frames, registry
+from hubo_description.model import load_model
 from hubo_interfaces.srv import ComputeFK, SolveIK
-from hubo_kinematics import frames
 from hubo_kinematics.ik import solve_ik
 from hubo_kinematics.kinematics import forward_kinematics, position_jacobian
-from hubo_kinematics.model import load_model
-from hubo_kinematics.testing import child_env, node_process
 import numpy as np
 import pytest
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
@@ -32,8 +32,8 @@ def ros():
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         clients = {
-            'fk': node.create_client(ComputeFK, '/hubo/compute_fk'),
-            'ik': node.create_client(SolveIK, '/hubo/solve_ik'),
+            'fk': node.create_client(ComputeFK, registry.COMPUTE_FK),
+            'ik': node.create_client(SolveIK, registry.SOLVE_IK),
             'param': node.create_client(SetParameters, '/hubo_kinematics/set_parameters'),
         }
         try:
@@ -97,7 +97,7 @@ def test_compute_fk_bad_requests(ros, request_kwargs, match):
     assert not resp.success and match in resp.message
 
 
-@pytest.mark.parametrize('leg', ['left', 'right'])
+@pytest.mark.parametrize('leg', list(registry.LEGS))
 @pytest.mark.parametrize('frame', ['', 'dh_base'])
 def test_solve_ik_round_trip(ros, leg, frame):
     q = np.array(Q) * ([-1, -1, 1, 1, 1, -1] if leg == 'left' else 1)

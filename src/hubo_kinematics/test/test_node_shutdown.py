@@ -3,7 +3,7 @@ The node as a process stops cleanly on SIGINT and on SIGTERM while it answers ca
 
 This test keeps /hubo/compute_fk and /hubo/solve_ik calls in flight, and keeps sending them
 after the signal. Clean: exit code 0 and no output line with 'FATAL', 'Traceback' or
-'Exception in' (hubo_kinematics.shutdown.UNCLEAN_MARKS). A stop used to be intermittently
+'Exception in' (hubo_common.shutdown.UNCLEAN_MARKS). A stop used to be intermittently
 unclean (rclpy's signal handler shut the context down under running callbacks), so every signal
 is tried REPEATS times. Also the stop request module on its own (a process of its own: the
 handlers belong to the main thread of that process).
@@ -16,10 +16,11 @@ import textwrap
 import time
 
 from geometry_msgs.msg import PointStamped
+from hubo_common.ros import SERVICE_QOS
+from hubo_common.shutdown import unclean_lines
+from hubo_common.testing import child_env, client_node, signal_while_running
+from hubo_description import registry
 from hubo_interfaces.srv import ComputeFK, SolveIK
-from hubo_kinematics.ros_common import SERVICE_QOS
-from hubo_kinematics.shutdown import unclean_lines
-from hubo_kinematics.testing import child_env, client_node, signal_while_running
 import pytest
 
 REPEATS = 3
@@ -46,8 +47,8 @@ def requests():
 @pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_a_signal_while_serving_stops_the_node_cleanly(ros, signum, repeat):
     node, executor = ros
-    clients = (node.create_client(ComputeFK, '/hubo/compute_fk', qos_profile=SERVICE_QOS),
-               node.create_client(SolveIK, '/hubo/solve_ik', qos_profile=SERVICE_QOS))
+    clients = (node.create_client(ComputeFK, registry.COMPUTE_FK, qos_profile=SERVICE_QOS),
+               node.create_client(SolveIK, registry.SOLVE_IK, qos_profile=SERVICE_QOS))
     reqs = requests()
     pending, answered = [], []
 
@@ -87,7 +88,7 @@ def test_a_signal_while_serving_stops_the_node_cleanly(ros, signum, repeat):
 
 STOP_SCRIPT = textwrap.dedent("""
     import os, signal, threading, time
-    from hubo_kinematics import shutdown
+    from hubo_common import shutdown
     assert shutdown.install() and shutdown.install() and not shutdown.requested()
     woken = threading.Event()
     shutdown.add_wake_hook(woken.set)
@@ -103,7 +104,7 @@ STOP_SCRIPT = textwrap.dedent("""
 @pytest.mark.parametrize('name', ['SIGINT', 'SIGTERM'])
 def test_a_signal_only_requests_the_stop_and_wakes_the_hooks(name):
     proc = subprocess.run([sys.executable, '-c', STOP_SCRIPT.format(name=name)],
-                          env=child_env('hubo_kinematics.shutdown'), capture_output=True,
+                          env=child_env('hubo_common.shutdown'), capture_output=True,
                           text=True, timeout=30.0)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.startswith('requested True True in '), proc.stdout

@@ -1,12 +1,14 @@
 """``hubo play MOTION [--loop] [--speed S]``: the ``hubo`` CLI subcommand for /hubo/play_motion."""
 
-from hubo_kinematics.cli import call_service, EXIT_FAILED, EXIT_OK
+from hubo_common.services import call_service
+from hubo_description import registry
+from hubo_kinematics.cli import EXIT_FAILED, EXIT_OK
 
 
 def _play(args):
     from hubo_interfaces.srv import PlayMotion
     request = PlayMotion.Request(motion=args.motion, loop=args.loop, speed=args.speed)
-    resp = call_service(PlayMotion, '/hubo/play_motion', request, args.wait)
+    resp = call_service(PlayMotion, registry.PLAY_MOTION, request, args.wait)
     print(f'success: {str(resp.success).lower()}')
     print(f'message: "{resp.message}"')
     print(f'duration: {resp.duration:.3f}')

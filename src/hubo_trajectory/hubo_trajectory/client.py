@@ -1,13 +1,12 @@
 """Client helper for ``/hubo/play_motion`` (for the ``hubo play`` CLI subcommand and tests)."""
 
-import time
-
+from hubo_common import services
+from hubo_common.ros import SERVICE_QOS
+from hubo_description import registry
 from hubo_interfaces.srv import PlayMotion
-from hubo_kinematics.ros_common import SERVICE_QOS
 import rclpy
 
-SERVICE = '/hubo/play_motion'
-SPIN_STEP_S = 0.05
+SERVICE = registry.PLAY_MOTION
 
 
 def play_motion(node, motion, loop=False, speed=1.0, timeout=10.0, executor=None):
@@ -16,28 +15,19 @@ def play_motion(node, motion, loop=False, speed=1.0, timeout=10.0, executor=None
 
     Waits at most ``timeout`` [s] for the service and the answer, spinning ``executor`` (or a
     private SingleThreadedExecutor holding ``node`` for the call) in short ``spin_once`` steps.
-    Raises TimeoutError when the service is not there or does not answer in time. A refused
+    Raises TimeoutError (``hubo_common.services.ServiceUnavailable``) when the service is not
+    there or does not answer in time. A refused
     request is not an exception: check ``response.success`` and ``response.message``.
     """
-    deadline = time.monotonic() + timeout
     client = node.create_client(PlayMotion, SERVICE, qos_profile=SERVICE_QOS)
     own = executor is None
     if own:
         executor = rclpy.executors.SingleThreadedExecutor()
         executor.add_node(node)
     try:
-        while not client.service_is_ready():
-            if time.monotonic() > deadline:
-                raise TimeoutError(f'{SERVICE} not available within {timeout} s')
-            executor.spin_once(timeout_sec=SPIN_STEP_S)
         request = PlayMotion.Request(motion=str(motion), loop=bool(loop), speed=float(speed))
-        future = client.call_async(request)
-        while not future.done():
-            if time.monotonic() > deadline:
-                client.remove_pending_request(future)
-                raise TimeoutError(f'{SERVICE} did not answer within {timeout} s')
-            executor.spin_once(timeout_sec=SPIN_STEP_S)
-        return future.result()
+        # One budget for both waits, as before: the answer gets what discovery left over.
+        return services.call(client, request, executor, timeout)
     finally:
         node.destroy_client(client)
         if own:

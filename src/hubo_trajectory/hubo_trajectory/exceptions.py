@@ -1,8 +1,9 @@
 """Errors of the trajectory core: every refused request raises one of these, with a reason."""
 
 
-class PlanError(ValueError):
-    """A motion cannot be planned as requested (bad parameter, limits, NaN, unreachable)."""
+from hubo_description.errors import PlanError
+
+__all__ = ['JointLimitError', 'PlanError', 'UnknownMotion']
 
 
 class UnknownMotion(PlanError):

@@ -12,9 +12,9 @@ Usage: ``gait_plot [-o gait_poses.png] [--step-length M] [--step-height M] [--cr
 import argparse
 import sys
 
-from hubo_kinematics.frames import point_from_dh_base
+from hubo_description.frames import point_from_dh_base
+from hubo_description.model import load_model
 from hubo_kinematics.kinematics import link_frames
-from hubo_kinematics.model import load_model
 import numpy as np
 
 from .exceptions import PlanError

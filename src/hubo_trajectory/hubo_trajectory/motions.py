@@ -35,17 +35,18 @@ joint limits on a fine time grid before it is returned: an impossible request ra
 from dataclasses import dataclass
 import math
 
+from hubo_description import registry
+from hubo_description.frames import point_to_dh_base
+from hubo_description.hermite import hermite_coefficients, hermite_evaluate, Interpolation
+from hubo_description.model import load_model
 from hubo_kinematics.exceptions import KinematicsError
-from hubo_kinematics.frames import point_to_dh_base
 from hubo_kinematics.ik import solve_ik
-from hubo_kinematics.model import load_model
 import numpy as np
 
 from .exceptions import PlanError, UnknownMotion
 from .gait import gait_poses
-from .hermite import hermite_coefficients, hermite_evaluate, Interpolation
 from .plan import HermiteSegment, Plan, SPLINE_PCHIP, SplineSegment
-from .settings import check_settings, default_settings, MOTIONS
+from .settings import check_settings, default_settings
 
 CHECK_DT = 0.002            # [s] finest grid of the limit check
 REST_TOL = 1e-12            # [rad], [rad/s]: below this the robot rests at the body start
@@ -97,7 +98,7 @@ def _stand_body(model, s, interp, scale):
 def _swing_body(model, s, interp, scale):
     zero = np.zeros(len(model.joint_names))
     target = zero.copy()
-    legs = ('left', 'right') if s['swing.legs'] == 'both' else (s['swing.legs'],)
+    legs = registry.LEGS if s['swing.legs'] == 'both' else (s['swing.legs'],)
     for name in legs:
         leg = model.leg(name)
         q_leg = np.asarray(s[f'swing.target_{name}'], dtype=float)
@@ -216,7 +217,7 @@ def _walk_body(model, s, interp, scale):
 
 
 BODIES = {'stand': _stand_body, 'swing': _swing_body, 'kick': _kick_body, 'walk': _walk_body}
-assert tuple(BODIES) == MOTIONS
+assert tuple(BODIES) == registry.MOTIONS
 
 
 def brake_segment(current, duration, lower, upper):
@@ -279,7 +280,7 @@ def _inside(segment, lower, upper):
 
 def plan_motion(name, settings=None, model=None, current=None, loop=False, speed=1.0):
     """
-    Plan motion ``name`` (one of :data:`MOTIONS`) as a :class:`~hubo_trajectory.plan.Plan`.
+    Plan motion ``name`` (in :data:`hubo_description.registry.MOTIONS`) as a ``Plan``.
 
     For instance a stand from rest at zero is one 2 s hold segment (default stand.duration):
 
@@ -301,7 +302,8 @@ def plan_motion(name, settings=None, model=None, current=None, loop=False, speed
 
     """
     if name not in BODIES:
-        raise UnknownMotion(f'unknown motion {name!r}: expected one of {", ".join(MOTIONS)}')
+        known = ', '.join(registry.MOTIONS)
+        raise UnknownMotion(f'unknown motion {name!r}: expected one of {known}')
     model = model or load_model()
     s = default_settings()
     s.update(settings or {})

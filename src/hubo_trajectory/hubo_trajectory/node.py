@@ -26,11 +26,11 @@ Parameters: see hubo_trajectory.settings.SPECS (validated on every change).
 """
 
 from builtin_interfaces.msg import Duration as DurationMsg, Time as TimeMsg
+from hubo_common.ros import (joint_trajectory_bytes, PLAN_QOS, restamped, run_node,
+                             seconds_to_duration, SERVICE_QOS, stream_executor, STREAM_QOS)
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_interfaces.srv import PlayMotion
-from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import (joint_trajectory_bytes, PLAN_QOS, restamped, run_node,
-                                        seconds_to_duration, SERVICE_QOS, stream_executor,
-                                        STREAM_QOS)
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
                                 ParameterType, SetParametersResult)
 from rclpy.node import Node
@@ -84,9 +84,9 @@ class TrajectoryNode(Node):
             self.declare_parameter(spec.name, defaults[spec.name], descriptor(spec))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.add_post_set_parameters_callback(self._after_set_parameters)
-        self.state_pub = self.create_publisher(JointStateMsg, '/joint_states', STREAM_QOS)
-        self.plan_pub = self.create_publisher(JointTrajectory, '/hubo/trajectory', PLAN_QOS)
-        self.create_service(PlayMotion, '/hubo/play_motion', self._on_play_motion,
+        self.state_pub = self.create_publisher(JointStateMsg, registry.JOINT_STATES, STREAM_QOS)
+        self.plan_pub = self.create_publisher(JointTrajectory, registry.TRAJECTORY, PLAN_QOS)
+        self.create_service(PlayMotion, registry.PLAY_MOTION, self._on_play_motion,
                             qos_profile=SERVICE_QOS)
         # The looped part of a looping motion, serialized once, republished restamped.
         self.player, self.body_raw = Player(len(self.model.joint_names)), None
@@ -153,8 +153,8 @@ class TrajectoryNode(Node):
         try:
             self._tick()
         except Exception:  # noqa: B902 - see below
-            # The suite's run loop stops between callbacks (ros_common.spin_until_shutdown), so
-            # a signal never invalidates the context under this callback; a context shut down
+            # The suite's run loop stops between callbacks (hubo_common.ros.spin_until_shutdown),
+            # so a signal never invalidates the context under this callback; a context shut down
             # by someone else (rclpy.shutdown from another thread) fails the publish: that is a
             # shutdown, and caught here, since an EventsExecutor logs an escaped one as FATAL.
             if self.context.ok():
@@ -190,9 +190,10 @@ def _time_msg(ns):
     return TimeMsg(sec=ns // NS, nanosec=ns % NS)
 
 
-def main(args=None):
-    """Console script ``trajectory_node``."""
-    run_node(TrajectoryNode, args=args, executor_factory=stream_executor)
+def main(args=None, placeholder=None):
+    """Console script ``trajectory_node`` (``placeholder``: as ``hubo_common.ros.run_node``'s)."""
+    run_node(TrajectoryNode, args=args, executor_factory=stream_executor,
+             placeholder=placeholder)
 
 
 if __name__ == '__main__':

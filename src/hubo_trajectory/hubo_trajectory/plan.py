@@ -16,11 +16,12 @@ after ``duration`` it holds the last one, or, when ``loop`` is set, repeats its 
 import bisect
 from dataclasses import dataclass, field
 
+from hubo_description.hermite import (hermite_coefficients, hermite_to_power, Interpolation,
+                                      power_evaluate)
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline, PchipInterpolator
 
 from .exceptions import JointLimitError, PlanError
-from .hermite import hermite_coefficients, hermite_to_power, Interpolation, power_evaluate
 
 CONTINUITY_TOL = 1e-9
 CHECK_CHUNK = 20_000  # samples per block of the limit check (bounded memory)

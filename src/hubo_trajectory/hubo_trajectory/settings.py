@@ -16,17 +16,17 @@ import math
 import os
 from pathlib import Path
 
+from hubo_description import registry
+from hubo_description.hermite import Interpolation
 import numpy as np
 import yaml
 
 from .exceptions import PlanError
-from .hermite import Interpolation
 
 CONFIG_DIR_ENV = 'HUBO_TRAJECTORY_CONFIG_DIR'
 MOTIONS_FILE = 'motions.yaml'
 GAIT_FILE = 'gait.yaml'
-MOTIONS = ('stand', 'swing', 'kick', 'walk')
-LEGS = ('left', 'right')
+LEGS = registry.LEGS
 FRAMES = ('base_link', 'dh_base')
 
 DOUBLE, INTEGER, STRING, DOUBLE_ARRAY = 'double', 'integer', 'string', 'double_array'
@@ -55,7 +55,7 @@ def _d(name, description, low, high, key=None, default=None):
 SPECS = (
     _d('rate', '[Hz] /joint_states publish rate', 1.0, 2000.0, default=200.0),
     ParamSpec('initial_motion', STRING, 'motion played at start-up ("" = hold the stand pose)',
-              choices=('',) + MOTIONS, default='stand'),
+              choices=('',) + registry.MOTIONS, default='stand'),
     ParamSpec('interpolation', STRING, 'joint-space segments: cubic (report) or quintic',
               choices=tuple(m.name.lower() for m in Interpolation), key=('interpolation',)),
     _d('blend_duration', '[s] blend from the current state to a new motion', 0.05, 60.0,

@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ['hubo_trajectory.hermite', 'hubo_trajectory.settings', 'hubo_trajectory.gait',
+MODULES = ['hubo_trajectory.settings',
            'hubo_trajectory.player',
            'hubo_trajectory.motions']
 

@@ -1,10 +1,12 @@
 """The six-pose gait: foot targets, sagittal IK vs forward kinematics, ground clearance, plot."""
 
-from hubo_kinematics.frames import point_from_dh_base, point_to_dh_base
+from hubo_description import registry
+from hubo_description.frames import point_from_dh_base
+from hubo_description.model import load_model
 from hubo_kinematics.kinematics import foot_position
-from hubo_kinematics.model import load_model
+from hubo_kinematics.sagittal import sagittal_leg_ik
 from hubo_trajectory.exceptions import PlanError
-from hubo_trajectory.gait import gait_poses, sagittal_leg_ik
+from hubo_trajectory.gait import gait_poses
 from hubo_trajectory.gait_plot import main as gait_plot_main
 from hubo_trajectory.motions import plan_motion
 from hubo_trajectory.settings import default_settings, load_gait
@@ -30,7 +32,7 @@ def test_six_poses_alternate_support_and_clear_the_ground():
     raw = load_gait()['poses']
     for pose, spec in zip(poses, raw):
         feet = feet_base_link(pose.q)
-        for name in ('left', 'right'):
+        for name in registry.LEGS:
             assert np.allclose(feet[name], pose.feet[name], atol=FK_TOL)
             assert feet[name][1] == pytest.approx(0.125 if name == 'left' else -0.125, abs=FK_TOL)
         assert feet[pose.support][2] == pytest.approx(ground, abs=FK_TOL)
@@ -52,7 +54,7 @@ def test_six_poses_alternate_support_and_clear_the_ground():
 
 def test_sagittal_ik_matches_forward_kinematics():
     rng = np.random.default_rng(1)
-    for name in ('left', 'right'):
+    for name in registry.LEGS:
         leg = MODEL.leg(name)
         for _ in range(50):
             target = np.array([0.125 if name == 'left' else -0.125,
@@ -92,8 +94,6 @@ def test_unreachable_or_flat_gait_is_refused():
         gait_poses(MODEL, L, H, 0.0)   # straight legs cannot reach a foot forward
     with pytest.raises(PlanError, match='walk.step_height'):
         plan_motion('walk', {'walk.step_height': 0.0})
-    with pytest.raises(PlanError, match='must equal the hip'):
-        sagittal_leg_ik(MODEL.leg('left'), point_to_dh_base([0.0, 0.3, -1.2], 'base_link'))
 
 
 def test_defaults_come_from_gait_yaml():

@@ -1,8 +1,8 @@
 """Hermite-basis cubic/quintic (report section D) against closed forms and finite differences."""
 
+from hubo_description.hermite import (hermite_basis, hermite_coefficients, hermite_evaluate,
+                                      hermite_to_power, Interpolation)
 from hubo_trajectory.exceptions import PlanError
-from hubo_trajectory.hermite import (hermite_basis, hermite_coefficients, hermite_evaluate,
-                                     hermite_to_power, Interpolation)
 import numpy as np
 import pytest
 

@@ -1,11 +1,12 @@
 """The motions stand/swing/kick/walk: continuity, limits, the kick line, errors, speed, blend."""
 
-from hubo_kinematics.frames import point_to_dh_base
+from hubo_description import registry
+from hubo_description.frames import point_to_dh_base
+from hubo_description.model import load_model
 from hubo_kinematics.kinematics import foot_position
-from hubo_kinematics.model import load_model
 from hubo_trajectory.exceptions import JointLimitError, PlanError, UnknownMotion
 from hubo_trajectory.motions import joint_limits, JointState, kick_line, plan_motion
-from hubo_trajectory.settings import default_settings, MOTIONS
+from hubo_trajectory.settings import default_settings
 import numpy as np
 import pytest
 
@@ -41,7 +42,7 @@ def assert_continuous(plan, acceleration=False):
 
 
 @pytest.mark.parametrize('interp', INTERPS)
-@pytest.mark.parametrize('name', MOTIONS)
+@pytest.mark.parametrize('name', registry.MOTIONS)
 def test_every_motion_is_continuous_and_inside_limits(name, interp):
     current = JointState(np.full(12, 0.05), np.zeros(12), np.zeros(12))
     plan = plan_motion(name, {'interpolation': interp}, current=current, loop=True)
@@ -247,7 +248,7 @@ def test_plans_are_checked_against_limits():
 
 
 @pytest.mark.parametrize('interp', INTERPS)
-@pytest.mark.parametrize('name', MOTIONS)
+@pytest.mark.parametrize('name', registry.MOTIONS)
 def test_scalar_fast_path_equals_vectorised_sampling(name, interp):
     current = JointState(np.full(12, 0.05), np.full(12, 0.1), np.zeros(12))
     plan = plan_motion(name, {'interpolation': interp}, current=current, loop=True)

@@ -3,9 +3,10 @@
 import math
 import time
 
-from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import duration_to_seconds, PLAN_QOS, STREAM_QOS
-from hubo_kinematics.testing import node_process, wait_for
+from hubo_common.ros import duration_to_seconds, PLAN_QOS, STREAM_QOS
+from hubo_common.testing import node_process, wait_for
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_trajectory.client import play_motion
 import numpy as np
 import pytest
@@ -37,8 +38,8 @@ def ros():
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         states, plans = [], []
-        node.create_subscription(JointState, '/joint_states', states.append, STREAM_QOS)
-        node.create_subscription(JointTrajectory, '/hubo/trajectory', plans.append, PLAN_QOS)
+        node.create_subscription(JointState, registry.JOINT_STATES, states.append, STREAM_QOS)
+        node.create_subscription(JointTrajectory, registry.TRAJECTORY, plans.append, PLAN_QOS)
         params = node.create_client(SetParameters, '/hubo_trajectory/set_parameters')
 
         def spin(seconds):
@@ -176,7 +177,7 @@ def test_hubo_cli_play_subcommand(ros):
     import subprocess
     import sys
 
-    from hubo_kinematics.testing import child_env
+    from hubo_common.testing import child_env
     cmd = [sys.executable, '-c', 'import sys; from hubo_kinematics.cli import main; '
            'sys.exit(main(sys.argv[1:]))']
     ok = subprocess.run(cmd + ['play', 'stand'], env=child_env('hubo_trajectory.node'),

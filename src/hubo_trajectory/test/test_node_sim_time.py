@@ -3,8 +3,9 @@
 import time
 
 from builtin_interfaces.msg import Time
-from hubo_kinematics.ros_common import duration_to_seconds, PLAN_QOS, STREAM_QOS
-from hubo_kinematics.testing import node_process, wait_for
+from hubo_common.ros import duration_to_seconds, PLAN_QOS, STREAM_QOS
+from hubo_common.testing import node_process, wait_for
+from hubo_description import registry
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -38,11 +39,11 @@ def test_use_sim_time_stamps_follow_clock():
         node = rclpy.create_node('test_sim_time', context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
-        clock = node.create_publisher(Clock, '/clock', 10)
+        clock = node.create_publisher(Clock, registry.CLOCK, 10)
         states, plans = [], []
-        state_sub = node.create_subscription(JointState, '/joint_states', states.append,
+        state_sub = node.create_subscription(JointState, registry.JOINT_STATES, states.append,
                                              STREAM_QOS)
-        node.create_subscription(JointTrajectory, '/hubo/trajectory', plans.append, PLAN_QOS)
+        node.create_subscription(JointTrajectory, registry.TRAJECTORY, plans.append, PLAN_QOS)
         sim_ns = START_NS
 
         def spin():

@@ -1,8 +1,10 @@
 """``hubo disturb [--axis A] [--kind K] MAGNITUDE``: the ``hubo`` CLI subcommand."""
 
-from hubo_kinematics.cli import call_service, EXIT_FAILED, EXIT_OK
+from hubo_common.services import call_service
+from hubo_description import registry
+from hubo_kinematics.cli import EXIT_FAILED, EXIT_OK
 
-SERVICE = '/hubo/vibration/inject_disturbance'
+SERVICE = registry.INJECT_DISTURBANCE
 
 
 def _disturb(args):

@@ -10,9 +10,10 @@ The loop steps by the node clock (use_sim_time honoured): each timer tick runs e
 from collections import deque
 import time
 
+from hubo_common.ros import run_node, SERVICE_QOS, stream_executor, STREAM_QOS
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_interfaces.srv import InjectDisturbance
-from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import run_node, SERVICE_QOS, stream_executor, STREAM_QOS
 import numpy as np
 from rcl_interfaces.msg import (FloatingPointRange, ParameterDescriptor, ParameterType,
                                 SetParametersResult)
@@ -77,10 +78,11 @@ class VibrationNode(Node):
         self.bad_messages, self.skipped_steps = 0, 0
         self.t0_ns, self.k_done, self.last_js_ns = None, 0, None
         self.lateness, self.compute, self.batch = (deque(maxlen=STATS_LEN) for _ in range(3))
-        self.pub_state = self.create_publisher(JointState, '/hubo/vibration/state', STREAM_QOS)
-        self.pub_open = self.create_publisher(JointState, '/hubo/vibration/open_loop', STREAM_QOS)
-        self.create_subscription(JointState, '/joint_states', self._on_joint_states, STREAM_QOS)
-        self.create_service(InjectDisturbance, '/hubo/vibration/inject_disturbance',
+        self.pub_state = self.create_publisher(JointState, registry.VIBRATION_STATE, STREAM_QOS)
+        self.pub_open = self.create_publisher(JointState, registry.VIBRATION_OPEN_LOOP, STREAM_QOS)
+        self.create_subscription(JointState, registry.JOINT_STATES, self._on_joint_states,
+                                 STREAM_QOS)
+        self.create_service(InjectDisturbance, registry.INJECT_DISTURBANCE,
                             self._on_inject, qos_profile=SERVICE_QOS)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         self.create_timer(self.decimation * self.cfg.dt, self._on_tick)
@@ -189,9 +191,10 @@ class VibrationNode(Node):
         return super().destroy_node()
 
 
-def main(args=None):
-    """Console script ``vibration_node``."""
-    run_node(VibrationNode, args=args, executor_factory=stream_executor)
+def main(args=None, placeholder=None):
+    """Console script ``vibration_node`` (``placeholder``: as ``hubo_common.ros.run_node``'s)."""
+    run_node(VibrationNode, args=args, executor_factory=stream_executor,
+             placeholder=placeholder)
 
 
 if __name__ == '__main__':

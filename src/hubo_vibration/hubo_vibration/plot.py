@@ -8,7 +8,7 @@ same figure from any (e.g. recorded) samples. Matplotlib with the Agg backend (n
 
 import argparse
 
-from hubo_kinematics.model import load_model
+from hubo_description.model import load_model
 import numpy as np
 
 from .config import DEFAULTS, loop_config, plant_defaults

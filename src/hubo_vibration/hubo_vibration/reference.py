@@ -6,6 +6,7 @@ Pure Python: the node hands over the names and positions of each ``/joint_states
 
 import math
 
+from hubo_description import registry
 import numpy as np
 
 from .plant import AXES
@@ -16,7 +17,7 @@ SWING_MODES = ('auto', 'left', 'right')
 def hip_joint_names(model):
     """{leg: (hip_roll name, hip_pitch name)} from the model's joint names (e.g. 'l_hip_roll')."""
     out = {}
-    for leg in ('left', 'right'):
+    for leg in registry.LEGS:
         names = model.leg(leg).joint_names
         out[leg] = tuple(next(n for n in names if n.endswith('hip_' + axis)) for axis in AXES)
     return out

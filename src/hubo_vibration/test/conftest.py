@@ -1,5 +1,5 @@
 """Test setup: a private, local DDS domain for this package's tests (id 14)."""
 
-from hubo_kinematics.testing import isolate_ros_domain
+from hubo_common.testing import isolate_ros_domain
 
 isolate_ros_domain(14)

@@ -2,12 +2,11 @@
 
 import math
 
-from hubo_kinematics.model import load_model
+from hubo_description.model import load_model
 from hubo_vibration.controller import (characteristic_polynomial, charpoly_at,
                                        closed_loop_frequency_min, closed_loop_matrices,
-                                       closed_loop_poles, design_pd, DesignError,
-                                       dominant_damping, settling_time_critical,
-                                       steady_state_error, step_response)
+                                       closed_loop_poles, design_pd, DesignError, dominant_damping,
+                                       settling_time_critical, steady_state_error, step_response)
 from hubo_vibration.plant import AxisPlant, plants_from_model, roll_interpretations
 import numpy as np
 import pytest

@@ -6,10 +6,11 @@ oscillating; with control off (parameter) the state oscillates too; bad paramete
 requests are rejected; the swing leg and the reference follow /joint_states.
 """
 
+from hubo_common.ros import STREAM_QOS
+from hubo_common.testing import node_process, wait_for
+from hubo_description import registry
+from hubo_description.model import load_model
 from hubo_interfaces.srv import InjectDisturbance
-from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import STREAM_QOS
-from hubo_kinematics.testing import node_process, wait_for
 import numpy as np
 import pytest
 import rclpy
@@ -34,9 +35,9 @@ class Probe:
             self.node.create_subscription(JointState, f'/hubo/vibration/{topic}',
                                           lambda m, b=buf: b.append(m), STREAM_QOS)
         self.client = self.node.create_client(InjectDisturbance,
-                                              '/hubo/vibration/inject_disturbance')
+                                              registry.INJECT_DISTURBANCE)
         self.params = AsyncParameterClient(self.node, 'hubo_vibration')
-        self.pub = self.node.create_publisher(JointState, '/joint_states', STREAM_QOS)
+        self.pub = self.node.create_publisher(JointState, registry.JOINT_STATES, STREAM_QOS)
 
     def spin(self, seconds=0.05):
         self.executor.spin_once(timeout_sec=seconds)
@@ -175,7 +176,7 @@ def test_hubo_cli_disturb_subcommand(probe):
     import subprocess
     import sys
 
-    from hubo_kinematics.testing import child_env
+    from hubo_common.testing import child_env
     cmd = [sys.executable, '-c', 'import sys; from hubo_kinematics.cli import main; '
            'sys.exit(main(sys.argv[1:]))']
     ok = subprocess.run(cmd + ['disturb', '0.01', '--axis', 'roll'],

@@ -4,7 +4,7 @@ The node as a process stops cleanly on SIGINT and on SIGTERM while its loop stre
 The loop runs at 1 kHz and publishes /hubo/vibration/state and /hubo/vibration/open_loop at
 1 kHz here (``publish_rate``), fed /joint_states by this test; the signal comes while it streams.
 Clean: exit code 0, no output line with 'FATAL', 'Traceback' or 'Exception in'
-(hubo_kinematics.shutdown.UNCLEAN_MARKS), and the loop statistics printed as the node is
+(hubo_common.shutdown.UNCLEAN_MARKS), and the loop statistics printed as the node is
 destroyed. The failure was intermittent (the timer callback published after rclpy's signal
 handler had shut the context down; the EventsExecutor logged it as FATAL), so every signal is
 tried REPEATS times.
@@ -12,10 +12,11 @@ tried REPEATS times.
 
 import signal
 
-from hubo_kinematics.model import load_model
-from hubo_kinematics.ros_common import STREAM_QOS
-from hubo_kinematics.shutdown import unclean_lines
-from hubo_kinematics.testing import client_node, signal_while_running
+from hubo_common.ros import STREAM_QOS
+from hubo_common.shutdown import unclean_lines
+from hubo_common.testing import client_node, signal_while_running
+from hubo_description import registry
+from hubo_description.model import load_model
 import pytest
 from sensor_msgs.msg import JointState
 
@@ -35,9 +36,9 @@ def ros():
 def test_a_signal_while_streaming_stops_the_node_cleanly(ros, signum, repeat):
     node, executor = ros
     states = []
-    sub = node.create_subscription(JointState, '/hubo/vibration/state', states.append,
+    sub = node.create_subscription(JointState, registry.VIBRATION_STATE, states.append,
                                    STREAM_QOS)
-    pub = node.create_publisher(JointState, '/joint_states', STREAM_QOS)
+    pub = node.create_publisher(JointState, registry.JOINT_STATES, STREAM_QOS)
     msg = JointState(name=list(load_model().joint_names), position=[0.1] * 12)
 
     def feed():

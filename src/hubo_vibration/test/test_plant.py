@@ -2,7 +2,7 @@
 
 import math
 
-from hubo_kinematics.model import load_model
+from hubo_description.model import load_model
 from hubo_vibration.controller import OPEN_LOOP
 from hubo_vibration.plant import AxisPlant, PlantError, plants_from_model, roll_interpretations
 from hubo_vibration.simulation import SampledLoop, simulate

@@ -1,6 +1,6 @@
 """Swing-leg reference: hip angles from JointState, swing-leg selection with hysteresis."""
 
-from hubo_kinematics.model import load_model
+from hubo_description.model import load_model
 from hubo_vibration.reference import hip_angles, hip_joint_names, SwingLegSelector
 import numpy as np
 import pytest

@@ -2,7 +2,7 @@
 
 import math
 
-from hubo_kinematics.model import load_model
+from hubo_description.model import load_model
 from hubo_vibration.config import DEFAULTS, loop_config, plant_defaults
 from hubo_vibration.controller import design_pd, DesignError, OPEN_LOOP, step_response
 from hubo_vibration.plant import plants_from_model

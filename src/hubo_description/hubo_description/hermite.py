@@ -27,7 +27,7 @@ import enum
 import numpy as np
 from numpy.polynomial import hermite_e
 
-from .exceptions import PlanError
+from .errors import PlanError
 
 
 class Interpolation(enum.Enum):

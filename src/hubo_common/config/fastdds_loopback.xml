@@ -3,7 +3,7 @@
   hubo_ws DDS configuration (Fast DDS 2.14, rmw_fastrtps_cpp of ROS 2 Jazzy): the one profile
   every process of the suite loads, through FASTRTPS_DEFAULT_PROFILES_FILE together with
   ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT (under LOCALHOST rmw_fastrtps replaces a
-  profile's transports by its own shared memory + UDPv4). hubo_kinematics.dds sets both.
+  profile's transports by its own shared memory + UDPv4). hubo_common.dds sets both.
 
   - One UDPv4 transport bound to 127.0.0.1 only, no built-in transports: no shared memory, so
     a participant joining never stalls the others' sends (Fast DDS's shared-memory port health
@@ -15,7 +15,7 @@
     uses under LOCALHOST).
   A stock ROS 2 process with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST announces itself to the
   same ports, so `ros2 topic echo` and friends find the suite and it finds them (over UDP).
-  For a suite split over machines, hubo_kinematics.dds.write_peers_profile derives a copy that
+  For a suite split over machines, hubo_common.dds.write_peers_profile derives a copy that
   adds the peers and the local addresses facing them (docs/distributed.md).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

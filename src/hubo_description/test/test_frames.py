@@ -1,6 +1,6 @@
 """Frame changes between dh_base and base_link."""
 
-from hubo_kinematics import frames
+from hubo_description import frames
 from hubo_kinematics.exceptions import InvalidRequest
 from hubo_kinematics.kinematics import forward_kinematics, position_jacobian
 import numpy as np

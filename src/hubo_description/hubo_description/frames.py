@@ -7,7 +7,7 @@ transform ``T_base_link_dh_base`` is read from the model file (RotZ(+90 deg), no
 ``p_base_link = R p_dh_base + t``.
 
 Accepted frame names: ``''`` (means ``base_link``), ``'base_link'`` and ``'dh_base'``; any other
-name raises :class:`~hubo_kinematics.exceptions.InvalidRequest`.
+name raises :class:`~hubo_description.errors.InvalidRequest`.
 
 For example (a point 1 m to the robot's left, in dh_base, is (0, 1, 0) in base_link):
 
@@ -21,8 +21,9 @@ import math
 
 import numpy as np
 
-from .exceptions import InvalidRequest
-from .model import FRAME_BASE_LINK, FRAME_DH_BASE, load_model
+from .errors import InvalidRequest
+from .model import load_model
+from .registry import FRAME_BASE_LINK, FRAME_DH_BASE
 
 FRAMES = ('', FRAME_BASE_LINK, FRAME_DH_BASE)
 

@@ -1,6 +1,6 @@
-"""Serialized-message helpers of ros_common against an independent CDR codec (rosbags)."""
+"""Serialized-message helpers of hubo_common.ros against an independent CDR codec (rosbags)."""
 
-from hubo_kinematics.ros_common import header_stamp, joint_trajectory_bytes, restamped
+from hubo_common.ros import header_stamp, joint_trajectory_bytes, restamped
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message

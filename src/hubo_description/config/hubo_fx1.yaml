@@ -1,5 +1,5 @@
 # HUBO FX-1 leg model: the one source of the robot's numbers. Every package of hubo_ws reads it
-# through hubo_kinematics.model.load_model(); no number here is written again in code.
+# through hubo_description.model.load_model(); no number here is written again in code.
 #
 # Source: T.-Y. Cheng and Y. Yan, "Analysis of Kinematics and Dynamics for a Human-Riding Biped
 # Robot, HUBO FX-1" (../shared/seed/hubo_fx1_report.txt): Table 1 (dimensions), Fig. 2 (DH table),

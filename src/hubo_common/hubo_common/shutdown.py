@@ -8,7 +8,7 @@ context down from the signal, while a callback runs or is queued. Its next publi
 
 1. :func:`install` (before ``rclpy.init(..., signal_handler_options=SignalHandlerOptions.NO)``)
    sets SIGINT and SIGTERM handlers that only set a flag (:func:`requested`);
-2. the spin loop (:func:`hubo_kinematics.ros_common.spin_until_shutdown`) checks the flag between
+2. the spin loop (:func:`hubo_common.ros.spin_until_shutdown`) checks the flag between
    callbacks and, once it is set, ends; the node is destroyed, then rclpy shut down, so every
    callback that ran had a valid context.
 

@@ -2,7 +2,7 @@
 The HUBO FX-1 robot model: DH table, joint limits, link inertias, read from one YAML file.
 
 Every package of the suite calls :func:`load_model`; the numbers live only in
-``config/hubo_fx1.yaml`` (installed to ``share/hubo_kinematics/config/``). Pure Python and numpy:
+``config/hubo_fx1.yaml`` (installed to ``share/hubo_description/config/``). Pure Python and numpy:
 no ROS import, so the cores can be used and tested without a ROS installation.
 
 Conventions: lengths [m], angles [rad], masses [kg], inertias [kg m^2]. Joint vectors are in DH
@@ -18,11 +18,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from . import registry
+
 MODEL_FILE_ENV = 'HUBO_MODEL_FILE'
 MODEL_FILE_NAME = 'hubo_fx1.yaml'
-LEG_NAMES = ('left', 'right')
-FRAME_BASE_LINK = 'base_link'
-FRAME_DH_BASE = 'dh_base'
 
 
 class ModelError(ValueError):
@@ -98,7 +97,7 @@ class RobotModel:
         try:
             return self.legs[name]
         except KeyError:
-            expected = ', '.join(LEG_NAMES)
+            expected = ', '.join(registry.LEGS)
             raise KeyError(f'unknown leg {name!r}: expected one of {expected}') from None
 
     @property
@@ -126,10 +125,10 @@ def _default_model_path(env):
         return source_tree
     try:
         from ament_index_python.packages import get_package_share_directory
-        return Path(get_package_share_directory('hubo_kinematics')) / 'config' / MODEL_FILE_NAME
+        return Path(get_package_share_directory('hubo_description')) / 'config' / MODEL_FILE_NAME
     except Exception as exc:  # noqa: B902 - any lookup failure means the same thing here
         raise ModelError(
-            f'cannot find {MODEL_FILE_NAME}: set {MODEL_FILE_ENV} or install hubo_kinematics '
+            f'cannot find {MODEL_FILE_NAME}: set {MODEL_FILE_ENV} or install hubo_description '
             f'({exc})') from exc
 
 
@@ -190,7 +189,7 @@ def _build_leg(raw, name):
 def _load_cached(path):
     with open(path, encoding='utf-8') as stream:
         raw = yaml.safe_load(stream)
-    legs = {name: _build_leg(raw, name) for name in LEG_NAMES}
+    legs = {name: _build_leg(raw, name) for name in registry.LEGS}
     frame = raw['frames']['base_link_from_dh_base']
     return RobotModel(
         legs=legs,

@@ -57,7 +57,7 @@ def profile_path():
     if source.is_file():
         return source
     from ament_index_python.packages import get_package_share_directory
-    return Path(get_package_share_directory('hubo_kinematics')) / 'config' / PROFILE_FILE_NAME
+    return Path(get_package_share_directory('hubo_common')) / 'config' / PROFILE_FILE_NAME
 
 
 def mode(env=None):
@@ -200,11 +200,11 @@ def main(argv=None):
     """
     Print the shell commands that give a shell the suite's DDS settings.
 
-    ``eval "$(python3 -m hubo_kinematics.dds)"`` (scripts/env.sh does it): afterwards every ROS 2
+    ``eval "$(python3 -m hubo_common.dds)"`` (scripts/env.sh does it): afterwards every ROS 2
     program started from that shell runs on the suite's loopback profile.
     """
     import argparse
-    p = argparse.ArgumentParser(prog='python -m hubo_kinematics.dds', description=main.__doc__)
+    p = argparse.ArgumentParser(prog='python -m hubo_common.dds', description=main.__doc__)
     p.add_argument('--static-peers', default='', metavar='ADDR[,ADDR]',
                    help='other machines of a suite split over several (docs/distributed.md)')
     args = p.parse_args(argv)

@@ -10,7 +10,6 @@ import struct
 import sys
 import time
 
-import numpy as np
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -34,7 +33,7 @@ PLAN_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 SERVICE_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                          history=HistoryPolicy.KEEP_LAST)
 
-# [s] Longest slice of the spin loop; a stop request ends one at once (hubo_kinematics.shutdown).
+# [s] Longest slice of the spin loop; a stop request ends one at once (hubo_common.shutdown).
 SPIN_PERIOD_S = 0.2
 # Executor of the stream nodes (trajectory, dynamics, vibration): 'events' (default) or 'single'.
 EXECUTOR_ENV = 'HUBO_EXECUTOR'
@@ -68,38 +67,6 @@ def duration_parts(t):
     if nanosec >= NS_PER_S:
         sec, nanosec = sec + 1, nanosec - NS_PER_S
     return int(sec), nanosec
-
-
-def client_executor(context=None):
-    """
-    Return the executor for a service client: rclpy's EventsExecutor.
-
-    It takes a response in C++: 0.1 ms less per round trip than the SingleThreadedExecutor
-    for a ComputeFK answer here (``bench/load_services --single`` uses it, as ``hubo`` does).
-    """
-    from rclpy.experimental import EventsExecutor
-    return EventsExecutor(context=context)
-
-
-def wait_for_future(executor, future, timeout):
-    """
-    Spin ``executor`` until ``future`` is done or ``timeout`` [s] passed; tell whether it is done.
-
-    The EventsExecutor's ``spin_until_future_complete`` returns the moment the future completes
-    and leaves nothing behind; rclpy's own executors are spun in ``spin_once`` slices instead
-    (their ``spin_until_future_complete`` leaves a done callback behind per call).
-    """
-    deadline = time.monotonic() + timeout
-    events = not isinstance(executor, rclpy.executors.Executor)
-    while not future.done():
-        left = deadline - time.monotonic()
-        if left <= 0.0:
-            break
-        if events:
-            executor.spin_until_future_complete(future, timeout_sec=min(left, SPIN_PERIOD_S))
-        else:
-            executor.spin_once(timeout_sec=min(left, 0.05))
-    return future.done()
 
 
 def seconds_to_duration(t, duration_type):
@@ -195,11 +162,6 @@ def joint_trajectory_bytes(msg):
     return raw[:4 + pos]
 
 
-def all_finite(values):
-    """Return True when every value of the sequence is a finite float."""
-    return bool(np.all(np.isfinite(np.asarray(values, dtype=float))))
-
-
 class _Spinner:
     """
     Spin one executor in slices that a stop request ends at once (from the signal thread).
@@ -269,8 +231,8 @@ def spin_until_shutdown(node, executor=None):
     """
     Spin ``node`` until a stop is requested, then destroy it and shut rclpy down, in that order.
 
-    A stop is requested by SIGINT/SIGTERM once :func:`hubo_kinematics.shutdown.install` has set
-    the handlers (:func:`run_node` does), or by :func:`hubo_kinematics.shutdown.request`; the
+    A stop is requested by SIGINT/SIGTERM once :func:`hubo_common.shutdown.install` has set
+    the handlers (:func:`run_node` does), or by :func:`hubo_common.shutdown.request`; the
     loop also ends when the context is shut down elsewhere. The loop checks between callbacks,
     so every callback runs on a valid context (no "publisher's context is invalid" at a stop);
     the executor is woken at once by the stop request (:class:`_Spinner`). Slices have a finite
@@ -310,28 +272,6 @@ def spin_until_shutdown(node, executor=None):
             rclpy.try_shutdown(context=context)
 
 
-# Filled by hubo_bringup.standby (a warm standby process about to become a node): rclpy is
-# initialised already and this placeholder node holds the process's DDS participant, which the
-# rest of the suite has discovered. See :func:`adopt_standby`.
-_STANDBY = {}
-
-
-def adopt_standby(placeholder):
-    """
-    Tell :func:`run_node` that it runs in a warm standby (``hubo_bringup.standby``).
-
-    ``placeholder`` is the hidden node that created this process's DDS participant (one per
-    rclpy context). :func:`run_node` then skips ``rclpy.init``, gives the node its command-line
-    ROS arguments as ``cli_args`` and destroys the placeholder once the real node exists (the
-    participant lives on with it), so the node's endpoints are matched by the running suite
-    within milliseconds instead of after a new participant's discovery. The standby has
-    installed the stop handlers (:func:`hubo_kinematics.shutdown.install`) and initialised
-    rclpy without its own (``SignalHandlerOptions.NO``), as :func:`run_node` does: the node
-    stops the same way, and a signal that came during the promotion is not lost.
-    """
-    _STANDBY['placeholder'] = placeholder
-
-
 def ros_arguments(args):
     """
     Return the ``--ros-args ...`` part of a command line (empty when there is none).
@@ -343,17 +283,24 @@ def ros_arguments(args):
     return args[args.index('--ros-args'):] if '--ros-args' in args else []
 
 
-def run_node(node_factory, args=None, executor_factory=None):
+def run_node(node_factory, args=None, executor_factory=None, placeholder=None):
     """
     Console-script body: init rclpy, build the node, spin until a stop request, clean up.
 
-    SIGINT and SIGTERM request the stop (:mod:`hubo_kinematics.shutdown`; rclpy's own handlers,
-    which shut the context down under running callbacks, are not installed). ``node_factory``
-    accepts the keyword ``cli_args`` of ``rclpy.node.Node`` (used in a warm standby, see
-    :func:`adopt_standby`, which has initialised rclpy the same way; ``args`` None means
-    ``sys.argv`` as for ``rclpy.init``).
+    SIGINT and SIGTERM request the stop (:mod:`hubo_common.shutdown`; rclpy's own handlers,
+    which shut the context down under running callbacks, are not installed). ``args`` None
+    means ``sys.argv`` as for ``rclpy.init``.
+
+    ``placeholder``: the hook for a warm standby process (a process started ahead of need that
+    becomes a node). It is a node that already holds this process's DDS participant, made
+    after the caller installed the stop handlers (:func:`hubo_common.shutdown.install`) and
+    initialised rclpy with ``SignalHandlerOptions.NO``, as this function does. ``rclpy.init`` is
+    then skipped, ``node_factory`` gets the command line's ROS arguments as its keyword
+    ``cli_args`` (of ``rclpy.node.Node``) and the placeholder is destroyed once the node exists:
+    the participant lives on with it, so the running suite matches the node's endpoints within
+    milliseconds instead of after a new participant's discovery, and a signal that came during
+    the hand-over is not lost.
     """
-    placeholder = _STANDBY.pop('placeholder', None)
     if placeholder is None:
         # Off the main thread no handler can be set: rclpy's then, as before.
         rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO

@@ -1,0 +1,24 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'hubo_common'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='hubo_ws maintainers',
+    maintainer_email='maintainer@example.com',
+    description='The ROS 2 plumbing shared by every hubo_ws node.',
+    license='Apache-2.0',
+    extras_require={'test': ['pytest']},
+    tests_require=['pytest'],
+)

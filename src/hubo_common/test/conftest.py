@@ -1,0 +1,11 @@
+"""Test configuration: a private, loopback-only DDS domain (id 10) for this package's tests."""
+
+from hubo_common.testing import isolate_ros_domain
+
+isolate_ros_domain(10)
+
+
+def pytest_configure(config):
+    """Register the ament linter marks used by test_flake8/test_pep257."""
+    for mark in ('linter', 'flake8', 'pep257'):
+        config.addinivalue_line('markers', f'{mark}: ament linter test')
