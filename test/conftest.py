@@ -7,20 +7,16 @@ all packages go first on the path (this process and its children), so the tests 
 ``src/``, the same code the package tests check.
 """
 
-import os
 from pathlib import Path
 import sys
 
 ROOT = Path(__file__).resolve().parents[1]
-SRC_DIRS = [str(p) for p in sorted((ROOT / 'src').iterdir())
-            if p.is_dir() and (p / p.name).is_dir()]
-for _path in reversed(SRC_DIRS):
-    if _path not in sys.path:
-        sys.path.insert(0, _path)
-os.environ['PYTHONPATH'] = os.pathsep.join(dict.fromkeys(
-    SRC_DIRS + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
+sys.path.insert(0, str(ROOT / 'bench'))
+from _common import use_source_tree  # noqa: E402, I100 - bench/_common.py: one path set-up
 
-from hubo_common.testing import isolate_ros_domain  # noqa: E402 - after the path set-up
+use_source_tree()
+
+from hubo_common.testing import isolate_ros_domain  # noqa: E402, I202 - after the path set-up
 
 isolate_ros_domain(16)
 

@@ -1,7 +1,7 @@
 # Parameters of the hubo_ws suite, one section per node (ROS 2 --params-file format).
 # hubo-bringup passes this file to every node (default: share/hubo_bringup/config/hubo.yaml;
 # override with --params-file FILE). Only operating choices live here; the robot's constants
-# (DH table, masses, gravity, plant coefficients) come from hubo_kinematics/config/hubo_fx1.yaml
+# (DH table, masses, gravity, plant coefficients) come from hubo_description/config/hubo_fx1.yaml
 # and every parameter left out keeps the node's own default (see each node's docstring).
 hubo_kinematics:
   ros__parameters:

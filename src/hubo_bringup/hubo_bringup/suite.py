@@ -33,17 +33,17 @@ class NodeInfo:
 
 
 NODES = {
-    'kinematics': NodeInfo('kinematics', 'hubo_kinematics', 'hubo_kinematics.node',
+    'kinematics': NodeInfo('kinematics', registry.NODE_KINEMATICS, 'hubo_kinematics.node',
                            (registry.COMPUTE_FK, registry.SOLVE_IK)),
-    'trajectory': NodeInfo('trajectory', 'hubo_trajectory', 'hubo_trajectory.node',
+    'trajectory': NodeInfo('trajectory', registry.NODE_TRAJECTORY, 'hubo_trajectory.node',
                            (registry.PLAY_MOTION,), (registry.JOINT_STATES,)),
-    'dynamics': NodeInfo('dynamics', 'hubo_dynamics', 'hubo_dynamics.node', (),
+    'dynamics': NodeInfo('dynamics', registry.NODE_DYNAMICS, 'hubo_dynamics.node', (),
                          (registry.JOINT_TORQUES,)),
-    'vibration': NodeInfo('vibration', 'hubo_vibration', 'hubo_vibration.node',
+    'vibration': NodeInfo('vibration', registry.NODE_VIBRATION, 'hubo_vibration.node',
                           (registry.INJECT_DISTURBANCE,),
                           (registry.VIBRATION_STATE, registry.VIBRATION_OPEN_LOOP)),
 }
-RECORDER = NodeInfo('recorder', 'hubo_recorder', 'hubo_bringup.recorder', ())
+RECORDER = NodeInfo('recorder', registry.NODE_RECORDER, 'hubo_bringup.recorder', ())
 SINGLE_PROCESS = NodeInfo('suite', 'hubo_suite', 'hubo_bringup.single_process', ())
 
 

@@ -10,7 +10,7 @@ rmw_fastrtps honours a profile's transports only when the discovery range is ``S
 (under ``LOCALHOST`` it replaces them), so :func:`environment` sets both, together:
 
 =================================  ===========================================================
-``FASTRTPS_DEFAULT_PROFILES_FILE``  the profile (installed to ``share/hubo_kinematics/config``)
+``FASTRTPS_DEFAULT_PROFILES_FILE``  the profile (installed to ``share/hubo_common/config``)
 ``ROS_AUTOMATIC_DISCOVERY_RANGE``   ``SYSTEM_DEFAULT`` (the profile decides, and says loopback)
 ``ROS_STATIC_PEERS``                removed: under SYSTEM_DEFAULT rmw ignores it; peers of a
                                     suite split over machines go into a derived profile

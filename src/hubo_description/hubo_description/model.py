@@ -161,8 +161,8 @@ def _build_leg(raw, name):
     mirror = set(limits.get('mirror_for_left', ()))
     lower, upper = [], []
     for joint in joints:
-        lo, hi = (float(v) for v in limits['right'][joint])
-        if name == 'left' and joint in mirror:
+        lo, hi = (float(v) for v in limits[registry.LEG_RIGHT][joint])
+        if name == registry.LEG_LEFT and joint in mirror:
             lo, hi = -hi, -lo
         if not lo < hi:
             raise ModelError(f'{name} {joint}: lower limit {lo} not below upper {hi}')
@@ -193,7 +193,7 @@ def _load_cached(path):
     frame = raw['frames']['base_link_from_dh_base']
     return RobotModel(
         legs=legs,
-        joint_names=legs['left'].joint_names + legs['right'].joint_names,
+        joint_names=sum((legs[name].joint_names for name in registry.LEGS), ()),
         R_base_link_dh_base=rpy_to_matrix(*np.deg2rad(frame['rpy_deg'])),
         p_base_link_dh_base=np.array(frame['xyz'], dtype=float),
         gravity=float(raw['gravity']),

@@ -118,7 +118,7 @@ def register_workspace(subparsers):
     p = subparsers.add_parser('workspace', help='plot the sampled foot workspace to a PNG')
     p.add_argument('--out', default='workspace.png', help='PNG file to write')
     p.add_argument('--n', type=int, default=20000, help='samples per leg')
-    p.add_argument('--leg', default='both', choices=('left', 'right', 'both'))
+    p.add_argument('--leg', default='both', choices=registry.LEGS + ('both',))
     p.add_argument('--rng-seed', type=int, default=0)
     p.set_defaults(func=_workspace)
 

@@ -12,6 +12,7 @@ Imports pinocchio lazily (a test dependency).
 
 import math
 
+from hubo_description import registry
 from hubo_description.model import default_model_path
 import numpy as np
 import yaml
@@ -31,8 +32,8 @@ def raw_limits(raw, leg):
     mirror = set(table['mirror_for_left'])
     lower, upper = [], []
     for row in raw['dh'][:6]:
-        lo, hi = table['right'][row['joint']]
-        if leg == 'left' and row['joint'] in mirror:
+        lo, hi = table[registry.LEG_RIGHT][row['joint']]
+        if leg == registry.LEG_LEFT and row['joint'] in mirror:
             lo, hi = -hi, -lo
         lower.append(math.radians(lo))
         upper.append(math.radians(hi))

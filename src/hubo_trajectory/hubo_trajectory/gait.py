@@ -58,7 +58,8 @@ def gait_foot_targets(model, step_length, step_height, crouch, gait=None):
         feet = {}
         for name in registry.LEGS:
             leg = model.leg(name)
-            straight = point_from_dh_base(foot_position(leg, np.zeros(6)), 'base_link', model)
+            straight = point_from_dh_base(foot_position(leg, np.zeros(6)),
+                                          registry.FRAME_BASE_LINK, model)
             ground = straight[2] + crouch
             if name == pose['support']:
                 x, z = float(pose['support_x']) * step_length, ground
@@ -85,7 +86,7 @@ def gait_poses(model, step_length, step_height, crouch, gait=None):
         q_legs = []
         for name in registry.LEGS:
             leg = model.leg(name)
-            target_dh = point_to_dh_base(feet[name], 'base_link', model)
+            target_dh = point_to_dh_base(feet[name], registry.FRAME_BASE_LINK, model)
             try:
                 q_leg = sagittal_leg_ik(leg, target_dh)
             except KinematicsError as exc:

@@ -12,6 +12,7 @@ Usage: ``gait_plot [-o gait_poses.png] [--step-length M] [--step-height M] [--cr
 import argparse
 import sys
 
+from hubo_description import registry
 from hubo_description.frames import point_from_dh_base
 from hubo_description.model import load_model
 from hubo_kinematics.kinematics import link_frames
@@ -22,13 +23,14 @@ from .gait import gait_poses
 from .settings import default_settings
 
 STICK_FRAMES = (0, 1, 4, 5, 7)  # origin, hip, knee, ankle, foot tip
-COLORS = {'left': 'tab:blue', 'right': 'tab:red'}
+COLORS = {registry.LEG_LEFT: 'tab:blue', registry.LEG_RIGHT: 'tab:red'}
 
 
 def leg_points(model, leg_name, q_leg):
     """Stick-figure points (5, 3) [m] in base_link: hip centre, hip, knee, ankle, foot tip."""
     frames = link_frames(model.leg(leg_name), q_leg, model)
-    return point_from_dh_base(frames[list(STICK_FRAMES), :3, 3], 'base_link', model)
+    return point_from_dh_base(frames[list(STICK_FRAMES), :3, 3], registry.FRAME_BASE_LINK,
+                              model)
 
 
 def plot_gait(out_path, step_length, step_height, crouch, model=None):
@@ -45,7 +47,7 @@ def plot_gait(out_path, step_length, step_height, crouch, model=None):
         for row, (axis, label) in enumerate(((0, 'x forward [m]'), (1, 'y left [m]'))):
             ax = axes[row, k]
             ax.axhline(ground, color='0.6', linewidth=2)
-            for name, cols in (('left', slice(0, 6)), ('right', slice(6, 12))):
+            for name, cols in zip(registry.LEGS, (slice(0, 6), slice(6, 12))):
                 pts = leg_points(model, name, pose.q[cols])
                 style = '-' if name == pose.support else '--'
                 ax.plot(pts[:, axis], pts[:, 2], style, marker='o', color=COLORS[name],

@@ -73,7 +73,7 @@ class JointState:
 
 def joint_limits(model):
     """Lower and upper limits (12,) [rad] in the model's joint order."""
-    legs = [model.leg('left'), model.leg('right')]
+    legs = [model.leg(name) for name in registry.LEGS]
     return np.concatenate([g.lower for g in legs]), np.concatenate([g.upper for g in legs])
 
 
@@ -92,7 +92,8 @@ def _check_speed(speed):
 
 def _stand_body(model, s, interp, scale):
     zero = np.zeros(len(model.joint_names))
-    return [HermiteSegment.between(zero, zero, s['stand.duration'] * scale, label='stand')]
+    return [HermiteSegment.between(zero, zero, s['stand.duration'] * scale,
+                                   label=registry.MOTION_STAND)]
 
 
 def _swing_body(model, s, interp, scale):
@@ -216,7 +217,8 @@ def _walk_body(model, s, interp, scale):
     return segments
 
 
-BODIES = {'stand': _stand_body, 'swing': _swing_body, 'kick': _kick_body, 'walk': _walk_body}
+BODIES = {registry.MOTION_STAND: _stand_body, registry.MOTION_SWING: _swing_body,
+          registry.MOTION_KICK: _kick_body, registry.MOTION_WALK: _walk_body}
 assert tuple(BODIES) == registry.MOTIONS
 
 

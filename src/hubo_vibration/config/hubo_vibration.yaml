@@ -1,6 +1,6 @@
 # Parameters of the hubo_vibration node (ros-args: --params-file <this file>).
 # The plant coefficients (roll_num, roll_den, pitch_num, pitch_den) default to the robot model
-# (hubo_kinematics/config/hubo_fx1.yaml, vibration_plant) and are deliberately not repeated here.
+# (hubo_description/config/hubo_fx1.yaml, vibration_plant) and are deliberately not repeated here.
 # To try the other readings of the report's roll plant (see hubo_vibration/plant.py), add e.g.
 #   roll_num: 496.4   # numerator typo: DC gain 1, same 3.546 Hz
 hubo_vibration:

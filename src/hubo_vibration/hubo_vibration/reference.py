@@ -11,7 +11,8 @@ import numpy as np
 
 from .plant import AXES
 
-SWING_MODES = ('auto', 'left', 'right')
+SWING_AUTO = 'auto'
+SWING_MODES = (SWING_AUTO,) + registry.LEGS
 
 
 def hip_joint_names(model):
@@ -59,13 +60,14 @@ class SwingLegSelector:
     Starts with ``initial`` ('left').
     """
 
-    def __init__(self, mode='auto', window=0.5, ratio=1.5, threshold=1e-4, initial='left'):
+    def __init__(self, mode=SWING_AUTO, window=0.5, ratio=1.5, threshold=1e-4,
+                 initial=registry.LEG_LEFT):
         """Set the mode ('auto' | 'left' | 'right') and the hysteresis parameters."""
         if mode not in SWING_MODES:
             raise ValueError(f'swing_leg must be one of {SWING_MODES}, got {mode!r}')
         self.mode, self.window, self.ratio, self.threshold = mode, window, ratio, threshold
-        self.leg = initial if mode == 'auto' else mode
-        self.activity = {'left': 0.0, 'right': 0.0}
+        self.leg = initial if mode == SWING_AUTO else mode
+        self.activity = dict.fromkeys(registry.LEGS, 0.0)
         self._last = None
 
     def update(self, hips, dt):
@@ -76,8 +78,8 @@ class SwingLegSelector:
                 step = float(np.sum(np.abs(hips[leg] - self._last[leg])))
                 self.activity[leg] = decay * self.activity[leg] + step
         self._last = {leg: np.array(q, dtype=float) for leg, q in hips.items()}
-        if self.mode == 'auto':
-            other = 'right' if self.leg == 'left' else 'left'
+        if self.mode == SWING_AUTO:
+            other = registry.other_leg(self.leg)
             a_other, a_cur = self.activity[other], self.activity[self.leg]
             if a_other > self.threshold and a_other > self.ratio * a_cur:
                 self.leg = other
