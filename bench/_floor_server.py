@@ -7,19 +7,21 @@ One node, run as the kinematics node is run (``run_node``, an EventsExecutor), s
   /bench/replay/compute_fk     ComputeFK, answered with one response made at start-up
   /bench/replay/solve_ik       SolveIK, the same
 
-The replayed responses are the kinematics node's own answers (``hubo_kinematics.node.fk_answer``
-and ``ik_answer``) to the bench's fixed requests (``_service_load.single_requests``), so their
-round trip is the floor of these message types: everything the real service costs except the
-kinematics (the request taken and converted, the empty response rclpy builds for the callback,
-the answer converted and sent, the client converting it back). Usage (the bench starts it):
-``python -m _floor_server`` with ``bench/`` and the source tree on PYTHONPATH.
+The replayed responses are the kinematics node's own answers
+(``hubo_kinematics.answers.fk_answer`` and ``ik_answer``) to the bench's fixed requests
+(``_service_load.single_requests``), so their round trip is the floor of these message types:
+everything the real service costs except the kinematics (the request taken and converted, the
+empty response rclpy builds for the callback, the answer converted and sent, the client
+converting it back). Usage (the bench starts it): ``python -m _floor_server`` with ``bench/`` and
+the source tree on PYTHONPATH.
 """
 
 from _service_load import REPLAY_FK, REPLAY_IK, single_requests, TRIVIAL  # noqa: I100
+from hubo_common.params import defaults
 from hubo_common.ros import run_node, SERVICE_QOS
 from hubo_description.model import load_model
 from hubo_interfaces.srv import ComputeFK, SolveIK
-from hubo_kinematics.node import fk_answer, frame_transforms, ik_answer, PARAMETERS
+from hubo_kinematics.answers import fk_answer, frame_transforms, ik_answer, SPECS
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
@@ -32,7 +34,7 @@ class FloorNode(Node):
         super().__init__('bench_floor', **kwargs)
         model = load_model()
         transforms = frame_transforms(model)
-        params = {name: default for name, (default, _, _) in PARAMETERS.items()}
+        params = defaults(SPECS)
         requests = single_requests()
         self.fk = fk_answer(requests['compute_fk'], ComputeFK.Response(), model, transforms,
                             lambda: 0)

@@ -3,7 +3,7 @@ System test: the suite as a user runs it, recorded, read back, checked, turned i
 
 ``hubo-bringup --motion walk --duration 6 --record BAG`` (real nodes, separate processes), then:
 every topic of the suite has messages of the right type; the recorded torques equal the dynamics
-core (``hubo_dynamics.rnea``) for the recorded joint states (accelerations from the recorded
+core (``hubo_dynamics.robot``) for the recorded joint states (accelerations from the recorded
 plan, matched by ``hubo_dynamics.plan``); the plan torque profiles equal it exactly;
 ``hubo-report`` writes non-empty figures.
 """
@@ -99,7 +99,7 @@ def test_recorded_torques_match_the_dynamics_core(walk_run):
     from hubo_bringup.bag import read_messages
     from hubo_description.model import load_model
     from hubo_dynamics.plan import Plan
-    from hubo_dynamics.rnea import rnea_robot
+    from hubo_dynamics.robot import rnea_robot
     model = load_model()
     plan, errors, unmatched = None, [], 0
     for topic, _, msg in read_messages(walk_run[0], topics={registry.TRAJECTORY,
@@ -136,7 +136,7 @@ def test_recorded_torques_match_the_dynamics_core(walk_run):
 
 def test_plan_torque_profiles_match_the_core_exactly(messages):
     from hubo_description.model import load_model
-    from hubo_dynamics.rnea import rnea_robot
+    from hubo_dynamics.robot import rnea_robot
     model = load_model()
     assert messages[registry.TRAJECTORY_TORQUES]
     for _, msg in messages[registry.TRAJECTORY_TORQUES]:

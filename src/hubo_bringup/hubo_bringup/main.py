@@ -17,8 +17,8 @@ DDS stays on loopback: every process runs on the suite's Fast DDS profile
 """
 
 import argparse
+from dataclasses import dataclass
 from datetime import datetime
-import json
 import os
 from pathlib import Path
 import signal
@@ -26,7 +26,6 @@ import sys
 import time
 
 from hubo_common import dds
-from hubo_description import registry
 
 from .schedule import Playlist
 from .suite import (child_environment, default_params_file, module_available, node_command, NODES,
@@ -40,8 +39,6 @@ READY_TIMEOUT_S = 60.0
 # sends for up to 0.37 s (Fast DDS's shared-memory port health check, docs/benchmarks.md).
 STANDBY_JOIN_WAIT_S = 20.0
 STANDBY_MODULE = 'hubo_bringup.standby'
-PLAY_RETRY_S = 2.0
-PLAY_ATTEMPTS = 5
 
 
 def build_parser():
@@ -150,122 +147,24 @@ def standby_spec(specs, modules, expect):
     return ProcessSpec('standby', cmd, restart=True, essential=False)
 
 
-class SuiteClient:
-    """The entry script's own small ROS node: readiness checks and /hubo/play_motion calls."""
+@dataclass
+class Suite:
+    """What one run starts: node keys, their modules, the parameter file, the bag, the motions."""
 
-    def __init__(self, keys, record, say):
-        import rclpy
-        from rclpy.executors import SingleThreadedExecutor
-        from rclpy.signals import SignalHandlerOptions
-        rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
-        self.rclpy = rclpy
-        self.node = rclpy.create_node('hubo_bringup')
-        self.executor = SingleThreadedExecutor()
-        self.executor.add_node(self.node)
-        self.say = say
-        self.expected = [NODES[k].name for k in keys] + ([RECORDER.name] if record else [])
-        self.services = [s for k in keys for s in NODES[k].services]
-        self.clients = {}
-        from hubo_common.ros import SERVICE_QOS
-        from hubo_interfaces.srv import PlayMotion
-        self.PlayMotion = PlayMotion
-        if 'trajectory' in keys:
-            self.play_client = self.node.create_client(PlayMotion, registry.PLAY_MOTION,
-                                                       qos_profile=SERVICE_QOS)
-        else:
-            self.play_client = None
-        from hubo_interfaces.srv import InjectDisturbance
-        self.InjectDisturbance = InjectDisturbance
-        self.disturb_client = self.node.create_client(
-            InjectDisturbance, registry.INJECT_DISTURBANCE, qos_profile=SERVICE_QOS) \
-            if 'vibration' in keys else None
-        self._future = None
-        self._future_t = None
-        self.recorder_counts = {}
-        # With the trajectory node running every node streams: the first motion waits until
-        # the recorder receives each stream (its DDS discovery of each publisher is done).
-        self.recorded_streams = [t for k in keys for t in NODES[k].streams] \
-            if record and 'trajectory' in keys else []
-        from rclpy.qos import DurabilityPolicy, QoSProfile
-        from std_msgs.msg import String
-        self.String = String
-        self.motion_pub = self.node.create_publisher(String, registry.BRINGUP_MOTION, QoSProfile(
-            depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL))
-        if record:
-            self.node.create_subscription(String, registry.RECORDER_STATUS, self._on_status, 10)
-
-    def _on_status(self, msg):
-        try:
-            self.recorder_counts = dict(json.loads(msg.data).get('counts', {}))
-        except (ValueError, AttributeError):
-            pass
-
-    def spin(self, timeout=0.05):
-        """Process callbacks for at most ``timeout`` [s]."""
-        self.executor.spin_once(timeout_sec=timeout)
-
-    def missing(self):
-        """Nodes and services not yet visible (empty when everything is up)."""
-        names = {n for n, _ in self.node.get_node_names_and_namespaces()}
-        services = {n for n, _ in self.node.get_service_names_and_types()}
-        missing = [n for n in self.expected if n not in names]
-        missing += [s for s in self.services if s not in services]
-        missing += [f'recorder receiving {t}' for t in self.recorded_streams
-                    if not self.recorder_counts.get(t)]
-        if self.play_client is not None and not self.play_client.service_is_ready():
-            missing.append('/hubo/play_motion (client)')
-        return missing
-
-    def request(self, motion, loop, speed):
-        """Ask for ``motion`` with /hubo/play_motion (asynchronously; resent if unanswered)."""
-        self._request = self.PlayMotion.Request(motion=motion, loop=bool(loop),
-                                                speed=float(speed))
-        self._attempts = 0
-        self.motion_pub.publish(self.String(data=motion))
-        self._send()
-
-    def disturb(self, angle):
-        """Displace both hip axes of the vibration plant by ``angle`` [rad] (fire and forget)."""
-        if self.disturb_client is not None and angle and self.disturb_client.service_is_ready():
-            self.disturb_client.call_async(self.InjectDisturbance.Request(
-                axis='', kind='angle', magnitude=float(angle)))
-
-    def _send(self):
-        self._future = self.play_client.call_async(self._request)
-        self._future_t = time.monotonic()
-        self._attempts += 1
-
-    def response(self):
-        """
-        ``(done, response_or_None)``; None when PLAY_ATTEMPTS tries went unanswered.
-
-        A request to a trajectory node that was just restarted can go to the dead process
-        (DDS still lists it until its lease expires): an unanswered request is sent again
-        after PLAY_RETRY_S seconds.
-        """
-        if self._future is None:
-            return False, None
-        if self._future.done():
-            fut, self._future = self._future, None
-            return True, fut.result()
-        if time.monotonic() - self._future_t > PLAY_RETRY_S:
-            self.node.get_logger().debug('play_motion unanswered, sending again')
-            self._future.cancel()
-            if self._attempts >= PLAY_ATTEMPTS:
-                self._future = None
-                return True, None
-            self._send()
-        return False, None
-
-    def close(self):
-        """Destroy the node, shut rclpy down."""
-        self.executor.remove_node(self.node)
-        self.node.destroy_node()
-        self.rclpy.try_shutdown()
+    keys: list              # of NODES, in start order
+    modules: dict           # {key: Python module run as the node}
+    params_file: Path
+    bag: Path               # None: not recording
+    env: dict               # the children's environment
+    playlist: Playlist      # None: no motion to play
 
 
-def run(args):
-    """Start, supervise and stop the suite as ``args`` say; return the exit code."""
+def resolve_suite(args):
+    """
+    Resolve the suite that ``args`` ask for; None (the reason printed) when it cannot start.
+
+    Applies ``--domain-id`` and the DDS profile to this process too (its own node).
+    """
     keys = select_nodes([s for s in args.only.split(',') if s],
                         [s for s in args.without.split(',') if s])
     motions = [] if args.motion == 'none' or 'trajectory' not in keys else \
@@ -276,11 +175,11 @@ def run(args):
     if missing:
         print(f'[bringup] cannot start: module(s) {", ".join(missing)} not found '
               '(is the workspace built and sourced?)', file=sys.stderr)
-        return 2
+        return None
     params_file = Path(args.params_file or default_params_file()).resolve()
     if not params_file.is_file():
         print(f'[bringup] parameter file {params_file} not found', file=sys.stderr)
-        return 2
+        return None
     bag = bag_path_for(args.record) if args.record else None
     if args.domain_id is not None:
         os.environ['ROS_DOMAIN_ID'] = str(args.domain_id)
@@ -288,94 +187,142 @@ def run(args):
     env = child_environment(static_peers=peers)
     dds.apply(peers)           # this process's own node (readiness, play_motion) too
     playlist = Playlist(motions, args.duration, args.once, args.speed) if motions else None
+    return Suite(keys, modules, params_file, bag, env, playlist)
 
-    restarted = []
-    specs = build_specs(keys, params_file, args.single_process, bag, modules)
+
+def make_supervisor(args, suite, restarted):
+    """Build the suite's Supervisor (stopped by SIGINT/SIGTERM); restarts go to ``restarted``."""
+    specs = build_specs(suite.keys, suite.params_file, args.single_process, suite.bag,
+                        suite.modules)
     # Preloading imports a module, i.e. runs its top level: only the suite's own node modules.
     standby = None if args.no_standby or args.standbys <= 0 else standby_spec(
-        specs, [modules[k] for k in keys if modules[k] == NODES[k].module],
+        specs, [suite.modules[k] for k in suite.keys if suite.modules[k] == NODES[k].module],
         [s.name for s in specs])
-    sup = Supervisor(specs, RestartPolicy(max_restarts=args.max_restarts), base_env=env,
+    sup = Supervisor(specs, RestartPolicy(max_restarts=args.max_restarts), base_env=suite.env,
                      on_start=lambda name, n: restarted.append(name) if n > 1 else None,
                      standby=standby, standby_count=max(0, args.standbys))
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda s, f: sup.request_stop(s))
+    return sup
 
-    client = SuiteClient(keys, bag is not None, sup.say)
-    code = 0
+
+class RunLoop:
+    """
+    One run's supervision loop: wait until the suite is up, then play the motions.
+
+    Each step returns None to go on, or the exit code of a run that is over (0 done, 1 failed).
+    """
+
+    def __init__(self, args, suite, sup, conductor, restarted, t0):
+        self.args, self.suite, self.sup, self.conductor = args, suite, sup, conductor
+        self.playlist = suite.playlist
+        self.restarted = restarted
+        self.t0 = t0            # when the suite was started [s, monotonic]
+        self.ready = False
+        self.t_up = None        # when the nodes were first all up [s, monotonic]
+
+    def run(self):
+        """Step until the supervisor stops or a step ends the run; return the exit code."""
+        while self.sup.poll():
+            self.conductor.spin(0.05)
+            now = time.monotonic()
+            code = self.play(now) if self.ready else self.wait_until_ready(now)
+            if code is not None:
+                return code
+        return 0
+
+    def wait_until_ready(self, now):
+        """Note the suite up (status line, first motion) or give up after --ready-timeout."""
+        sup, playlist = self.sup, self.playlist
+        missing = self.conductor.missing()
+        first = playlist is not None and playlist.t_start is None
+        if not missing and first and sup.standbys_pending():
+            if self.t_up is None:
+                self.t_up = now
+                sup.say(f'nodes up; waiting for {sup.standbys_pending()} warm '
+                        'standby(s) to join before the first motion')
+            if now - self.t_up < STANDBY_JOIN_WAIT_S:
+                return None
+        if not missing:
+            self.ready = True
+            if playlist is None or playlist.t_start is None:
+                sup.say(status_line(sup, now - self.t0, self.suite.bag, self.suite.params_file,
+                                    playlist, self.args))
+                if playlist is not None:
+                    playlist.start(now)
+            else:
+                sup.say(f'up again: {sup.status()}')
+        elif now - self.t0 > self.args.ready_timeout:
+            sup.say(f'not ready after {self.args.ready_timeout:g} s, missing: '
+                    f'{", ".join(missing)}; stopping')
+            return 1
+        return None
+
+    def play(self, now):
+        """Request the motion due, follow its answer; after a node restart, wait for it again."""
+        sup, playlist = self.sup, self.playlist
+        if playlist is None:
+            duration = self.args.duration
+            return 0 if duration is not None and now - self.t0 >= duration else None
+        if self.restarted:
+            if NODES['trajectory'].name in self.restarted or \
+                    SINGLE_PROCESS.name in self.restarted:
+                self.ready = False
+                playlist.replay(now)
+                sup.say(f'trajectory node restarted: playing {playlist.current} again once '
+                        'it is up')
+            self.restarted.clear()
+            return None
+        if playlist.finished(now):
+            sup.say('done playing')
+            return 0
+        request = playlist.due(now)
+        if request is not None:
+            self.conductor.request(request[0], request[1], playlist.speed)
+            self.conductor.disturb(self.args.disturbance)
+        done, res = self.conductor.response()
+        if not done:
+            return None
+        if res is None or not res.success:
+            why = 'no answer' if res is None else res.message
+            sup.say(f'play_motion {playlist.current} failed: {why}; stopping')
+            return 1
+        sup.say(f'playing {playlist.current}: {res.message} ({res.duration:.2f} s per pass)')
+        playlist.played(time.monotonic(), res.duration)
+        return None
+
+
+def write_report_if_asked(args, bag, say):
+    """After a recorded run with ``--report``: write the report of ``bag``."""
+    if bag is None or args.report is None or not bag.exists():
+        return
+    from . import report        # the plotting stack only for a run that writes the report
+    out = Path(args.report) if args.report else bag / 'report'
+    say(f'report: {report.write_report(bag, out)}')
+
+
+def run(args):
+    """Start, supervise and stop the suite as ``args`` say; return the exit code."""
+    suite = resolve_suite(args)
+    if suite is None:
+        return 2
+    restarted = []
+    sup = make_supervisor(args, suite, restarted)
+    # rclpy comes in only once the options are good and this process's DDS settings applied.
+    from .conductor import Conductor
+    conductor = Conductor(suite.keys, suite.bag is not None)
     t0 = time.monotonic()
     sup.start()
-    ready = False
-    t_up = None       # when the nodes were first all up [s, monotonic]
     try:
-        while sup.poll():
-            client.spin(0.05)
-            now = time.monotonic()
-            if not ready:
-                missing = client.missing()
-                first = playlist is not None and playlist.t_start is None
-                if not missing and first and sup.standbys_pending():
-                    if t_up is None:
-                        t_up = now
-                        sup.say(f'nodes up; waiting for {sup.standbys_pending()} warm '
-                                'standby(s) to join before the first motion')
-                    if now - t_up < STANDBY_JOIN_WAIT_S:
-                        continue
-                if not missing:
-                    ready = True
-                    if playlist is None or playlist.t_start is None:
-                        sup.say(status_line(sup, now - t0, bag, params_file, playlist, args))
-                        if playlist is not None:
-                            playlist.start(now)
-                    else:
-                        sup.say(f'up again: {sup.status()}')
-                elif now - t0 > args.ready_timeout:
-                    sup.say(f'not ready after {args.ready_timeout:g} s, missing: '
-                            f'{", ".join(missing)}; stopping')
-                    code = 1
-                    break
-                continue
-            if playlist is None:
-                if args.duration is not None and now - t0 >= args.duration:
-                    break
-                continue
-            if restarted:
-                if NODES['trajectory'].name in restarted or SINGLE_PROCESS.name in restarted:
-                    ready = False
-                    playlist.replay(now)
-                    sup.say('trajectory node restarted: playing '
-                            f'{playlist.current} again once it is up')
-                restarted.clear()
-                continue
-            if playlist.finished(now):
-                sup.say('done playing')
-                break
-            request = playlist.due(now)
-            if request is not None:
-                client.request(request[0], request[1], playlist.speed)
-                client.disturb(args.disturbance)
-            done, res = client.response()
-            if done:
-                if res is None or not res.success:
-                    why = 'no answer' if res is None else res.message
-                    sup.say(f'play_motion {playlist.current} failed: {why}; stopping')
-                    code = 1
-                    break
-                sup.say(f'playing {playlist.current}: {res.message} '
-                        f'({res.duration:.2f} s per pass)')
-                playlist.played(time.monotonic(), res.duration)
+        code = RunLoop(args, suite, sup, conductor, restarted, t0).run()
     finally:
         sup.request_stop(signal.SIGINT)
         took = sup.shutdown()
-        client.close()
+        conductor.close()
     code = max(code, sup.exit_code())
     sup.say(f'stopped in {took:.1f} s; exit code {code}'
-            + (f'; bag: {bag}' if bag is not None else ''))
-    if bag is not None and args.report is not None and bag.exists():
-        from . import report
-        out = Path(args.report) if args.report else bag / 'report'
-        index = report.write_report(bag, out)
-        sup.say(f'report: {index}')
+            + (f'; bag: {suite.bag}' if suite.bag is not None else ''))
+    write_report_if_asked(args, suite.bag, sup.say)
     return code
 
 

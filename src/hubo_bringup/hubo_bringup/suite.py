@@ -97,7 +97,7 @@ def parse_motions(text):
     >>> parse_motions('walk')
     ['walk']
     >>> parse_motions('all')
-    list(registry.MOTIONS)
+    ['stand', 'swing', 'kick', 'walk']
     """
     names = [m.strip() for m in str(text).split(',') if m.strip()]
     if names == ['all']:

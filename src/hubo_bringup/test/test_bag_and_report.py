@@ -6,7 +6,9 @@ import importlib
 from hubo_bringup import bag as bagmod
 from hubo_bringup.bag import (bag_summary, BagWriter, make_typestore, qos, read_messages,
                               register_type)
-from hubo_bringup.report import pose_boundaries, Recording, write_report
+from hubo_bringup.recording import Recording
+from hubo_bringup.report import write_report
+from hubo_bringup.segments import pose_boundaries
 from hubo_description import registry
 import numpy as np
 import pytest
@@ -16,7 +18,8 @@ import yaml
 
 @pytest.mark.parametrize('module', ['hubo_bringup.bag', 'hubo_bringup.supervisor',
                                     'hubo_bringup.suite', 'hubo_bringup.schedule',
-                                    'hubo_bringup.report', 'hubo_bringup.main'])
+                                    'hubo_bringup.segments', 'hubo_bringup.index',
+                                    'hubo_bringup.main'])
 def test_docstring_examples(module):
     result = doctest.testmod(importlib.import_module(module))
     assert result.failed == 0 and result.attempted > 0

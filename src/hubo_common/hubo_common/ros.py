@@ -4,7 +4,6 @@ ROS 2 plumbing shared by every node of the suite: QoS profiles, message helpers,
 This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 """
 
-import math
 import os
 import struct
 import sys
@@ -17,6 +16,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
 from . import shutdown
+from .timing import duration_parts
 
 # Streams (/joint_states, torques, vibration): reliable with a deep queue, so that the 12-22 ms
 # scheduler stalls of a small VM become latency instead of losses.
@@ -52,32 +52,10 @@ def stream_executor():
     return EventsExecutor()
 
 
-NS_PER_S = 1_000_000_000
-
-
-def duration_parts(t):
-    """
-    ``(sec, nanosec)`` of a builtin_interfaces Duration of ``t`` [s] (t >= 0), as ints.
-
-    >>> duration_parts(1.25), duration_parts(2.9999999999)
-    ((1, 250000000), (3, 0))
-    """
-    sec = math.floor(t)
-    nanosec = int(round((t - sec) * 1e9))
-    if nanosec >= NS_PER_S:
-        sec, nanosec = sec + 1, nanosec - NS_PER_S
-    return int(sec), nanosec
-
-
 def seconds_to_duration(t, duration_type):
     """Fill a builtin_interfaces Duration-like ``duration_type`` from ``t`` [s] (t >= 0)."""
     sec, nanosec = duration_parts(t)
     return duration_type(sec=sec, nanosec=nanosec)
-
-
-def duration_to_seconds(duration):
-    """Seconds [s] of a builtin_interfaces Duration or Time."""
-    return duration.sec + duration.nanosec * 1e-9
 
 
 # header.stamp (int32 sec, uint32 nanosec) of a serialized message that starts with a Header:

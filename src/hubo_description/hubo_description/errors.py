@@ -16,4 +16,9 @@ class InvalidRequest(KinematicsError, ValueError):
 
 
 class PlanError(ValueError):
-    """A motion cannot be planned as requested (bad parameter, limits, NaN, unreachable)."""
+    """
+    A plan cannot be made or used.
+
+    Raised for a motion that cannot be planned as requested (bad parameter, limits, NaN,
+    unreachable) and for a received plan whose arrays are malformed (shapes, times, NaN).
+    """

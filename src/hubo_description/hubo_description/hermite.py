@@ -20,6 +20,14 @@ a segment never extrapolates).
 
 Units: angles [rad], velocities [rad/s], accelerations [rad/s^2], times [s]. Everything is
 vectorised: ``n`` time samples by ``J`` joints.
+
+A published plan is read back (hubo_dynamics) as Hermite segments between consecutive plan
+points, each in powers of its normalised time ``s``: :func:`cubic_power_coefficients` and
+:func:`quintic_power_coefficients` are the same cubic and quintic solved in closed form, for
+many segments at once. Closed form, because the quintic's inverse boundary matrix in the H_k
+basis has entries up to 120 that cancel: some 1e-14 rad of error in the coefficients, which the
+1/h^2 of a 10 ms segment turns into 3e-10 rad/s^2 in the accelerations (50 times the closed
+form's error).
 """
 
 import enum
@@ -182,3 +190,39 @@ def hermite_evaluate(coefficients, duration, t):
     (0.5, 0.75, 0.0)
     """
     return power_evaluate(hermite_to_power(coefficients), duration, t)
+
+
+def cubic_power_coefficients(h, p0, v0, p1, v1):
+    """
+    Coefficients c_0..c_3 (4, ...) of the cubic Hermite p(s) = sum c_k s^k, s = (t - t0) / h.
+
+    The segment of duration ``h`` [s] from position ``p0`` [rad] and velocity ``v0`` [rad/s] at
+    its start t0 to ``p1``, ``v1`` at its end; the arguments broadcast (e.g. ``h`` (S, 1) and the
+    others (S, J) for S segments of J joints). Velocities in s are time velocities times ``h``.
+
+    >>> cubic_power_coefficients(2.0, 0.0, 0.0, 1.0, 0.0).tolist()  # 3 s^2 - 2 s^3
+    [0.0, 0.0, 3.0, -2.0]
+    """
+    dp = p1 - p0
+    return np.stack(np.broadcast_arrays(p0, v0 * h, 3.0 * dp - (2.0 * v0 + v1) * h,
+                                        -2.0 * dp + (v0 + v1) * h))
+
+
+def quintic_power_coefficients(h, p0, v0, a0, p1, v1, a1):
+    """
+    Coefficients c_0..c_5 (6, ...) of the quintic Hermite p(s) = sum c_k s^k, s = (t - t0) / h.
+
+    As :func:`cubic_power_coefficients`, with the accelerations ``a0``, ``a1`` [rad/s^2] at both
+    ends (accelerations in s are time accelerations times ``h^2``).
+
+    >>> c = quintic_power_coefficients(2.0, 0.0, 0.0, 1.5, 3.0, 3.0, 1.5)  # 0.75 t^2: degree 2
+    >>> np.round(c, 12).tolist()
+    [0.0, 0.0, 3.0, 0.0, 0.0, 0.0]
+    """
+    dp = p1 - p0
+    return np.stack(np.broadcast_arrays(
+        p0, v0 * h, 0.5 * a0 * h * h,
+        10.0 * dp - (6.0 * v0 + 4.0 * v1) * h - 0.5 * (3.0 * a0 - a1) * h * h,
+        -15.0 * dp + (8.0 * v0 + 7.0 * v1) * h + 0.5 * (3.0 * a0 - 2.0 * a1) * h * h,
+        6.0 * dp - 3.0 * (v0 + v1) * h - 0.5 * (a0 - a1) * h * h,
+    ))

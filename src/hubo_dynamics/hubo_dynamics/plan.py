@@ -6,7 +6,8 @@ Between two points it is a Hermite polynomial: the cubic fixed by the positions 
 at both ends when its acceleration agrees with the plan's at either end (a cubic motion, whose
 acceleration may jump at a knot: one JointTrajectory point can carry only one side of the jump),
 else the quintic fixed by positions, velocities and accelerations at both ends (what
-ros2_controllers does when accelerations are given). So the suite's cubic and quintic Hermite
+ros2_controllers does when accelerations are given); both from :mod:`hubo_description.hermite`,
+in powers of the segment's normalised time. So the suite's cubic and quintic Hermite
 motions are reproduced exactly for any spacing of the points, as long as their knots are points.
 Before the first point and after the last the plan holds that point's state.
 
@@ -24,6 +25,8 @@ Elsewhere a sample at a point with a jump of acceleration gets that point's (one
 import bisect
 import copy
 
+from hubo_description.errors import PlanError
+from hubo_description.hermite import cubic_power_coefficients, quintic_power_coefficients
 import numpy as np
 
 _SUBSAMPLES = 4
@@ -32,41 +35,16 @@ _TIME_RESOLUTION = 1e-9  # s: Gauss-Newton stops below this step
 _ACC_CONSISTENCY = 1e-6  # relative: a segment is cubic when an end acceleration agrees this well
 
 
-class PlanError(ValueError):
-    """Plan arrays of inconsistent shapes, non-finite values or non-increasing times."""
-
-
-def quintic_coefficients(h, p0, v0, a0, p1, v1, a1):
-    """
-    Coefficients c_0..c_5 (6, ...) of p(s) = sum c_k s^k, s = (t - t0) / h in [0, 1].
-
-    >>> c = quintic_coefficients(2.0, 0.0, 0.0, 1.5, 3.0, 3.0, 1.5)  # p = 0.75 t^2: degree 2
-    >>> np.round(c, 12).tolist()
-    [0.0, 0.0, 3.0, 0.0, 0.0, 0.0]
-    """
-    dp = p1 - p0
-    return np.array([
-        p0 + 0.0 * dp, v0 * h, 0.5 * a0 * h * h,
-        10.0 * dp - (6.0 * v0 + 4.0 * v1) * h - 0.5 * (3.0 * a0 - a1) * h * h,
-        -15.0 * dp + (8.0 * v0 + 7.0 * v1) * h + 0.5 * (3.0 * a0 - 2.0 * a1) * h * h,
-        6.0 * dp - 3.0 * (v0 + v1) * h - 0.5 * (a0 - a1) * h * h,
-    ])
-
-
 def _segment_coefficients(h, p, v, a):
     """Per segment (6, K-1, n): the cubic Hermite if consistent with one end's acceleration."""
-    dp = p[1:] - p[:-1]
-    cubic = np.zeros((6, *dp.shape))
-    cubic[0], cubic[1] = p[:-1], v[:-1] * h
-    cubic[2] = 3.0 * dp - (2.0 * v[:-1] + v[1:]) * h
-    cubic[3] = -2.0 * dp + (v[:-1] + v[1:]) * h
+    cubic = cubic_power_coefficients(h, p[:-1], v[:-1], p[1:], v[1:])
     a0c, a1c = 2.0 * cubic[2] / (h * h), (2.0 * cubic[2] + 6.0 * cubic[3]) / (h * h)
     tol = _ACC_CONSISTENCY * (1.0 + np.max(np.abs(a)))
     err0 = np.max(np.abs(a0c - a[:-1]), axis=1)
     err1 = np.max(np.abs(a1c - a[1:]), axis=1)
     use_cubic = (np.minimum(err0, err1) <= tol)[None, :, None]
-    quintic = quintic_coefficients(h, p[:-1], v[:-1], a[:-1], p[1:], v[1:], a[1:])
-    return np.where(use_cubic, cubic, quintic)
+    quintic = quintic_power_coefficients(h, p[:-1], v[:-1], a[:-1], p[1:], v[1:], a[1:])
+    return np.where(use_cubic, np.concatenate([cubic, np.zeros_like(cubic[:2])]), quintic)
 
 
 class Plan:

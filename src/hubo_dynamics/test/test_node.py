@@ -9,7 +9,7 @@ from hubo_description import registry
 from hubo_description.model import load_model
 from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.node import DynamicsNode
-from hubo_dynamics.rnea import rnea_robot
+from hubo_dynamics.robot import rnea_robot
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter

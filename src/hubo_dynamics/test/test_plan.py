@@ -2,8 +2,10 @@
 
 import doctest
 
+from hubo_description.errors import PlanError
+from hubo_description.hermite import quintic_power_coefficients as quintic_coefficients
 from hubo_dynamics import plan as plan_module
-from hubo_dynamics.plan import Plan, PlanError, quintic_coefficients
+from hubo_dynamics.plan import Plan
 import numpy as np
 import pytest
 

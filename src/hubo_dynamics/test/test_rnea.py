@@ -4,10 +4,12 @@ import doctest
 
 from hubo_description import registry
 from hubo_description.model import load_model
-from hubo_dynamics import rnea as rnea_module
+from hubo_dynamics import energy, rnea as rnea_module, rnea_codegen, robot
+from hubo_dynamics.energy import mechanical_energy
+from hubo_dynamics.leg_dynamics import DynamicsInputError, LegDynamics
 from hubo_dynamics.pinocchio_reference import build_leg_model, rnea_loop
-from hubo_dynamics.rnea import (DynamicsInputError, LegDynamics, mechanical_energy, rnea,
-                                rnea_batch, rnea_fast, rnea_robot, robot_dynamics)
+from hubo_dynamics.rnea import rnea, rnea_batch, rnea_fast
+from hubo_dynamics.robot import rnea_robot, robot_dynamics
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -28,6 +30,12 @@ def _samples(n, seed, scale=(1.5, 3.0, 10.0)):
 
 def test_docstring_examples():
     assert doctest.testmod(rnea_module).failed == 0
+
+
+@pytest.mark.parametrize('module', [energy, robot])
+def test_docstring_examples_of_energy_and_robot(module):
+    result = doctest.testmod(module)
+    assert result.attempted > 0 and result.failed == 0
 
 
 @pytest.mark.parametrize('leg_name', LEGS)
@@ -172,7 +180,7 @@ def test_generated_kernel_equals_the_generic_recursion(model, leg_name):
     dyn = LegDynamics.from_leg(model.leg(leg_name))
     Q, QD, QDD = _samples(64, seed=21)
     theta = Q.T + dyn.theta_offset[:6, None]
-    generic = rnea_module._recursion(dyn.sparse, np.cos(theta), np.sin(theta), QD.T, QDD.T, 9.8)
+    generic = rnea_codegen._recursion(dyn.sparse, np.cos(theta), np.sin(theta), QD.T, QDD.T, 9.8)
     traced = dyn.kernel(*np.cos(theta), *np.sin(theta), *QD.T, *QDD.T, 9.8)
     np.testing.assert_allclose(np.array(traced), np.array(generic), rtol=0, atol=1e-12)
     assert 'for ' not in dyn.kernel.source and dyn.kernel.source.startswith('def kernel(')

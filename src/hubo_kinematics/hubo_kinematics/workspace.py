@@ -12,6 +12,9 @@ import numpy as np
 
 from .kinematics import foot_position, get_leg
 
+LEG_COLOURS = {'left': 'tab:blue', 'right': 'tab:red'}
+FIGURE_DPI = 110    # the resolution of the report's figures
+
 
 def sample_joint_space(leg, n, rng=None):
     """``n`` uniform random in-limit configurations (n, 6) [rad] (rng: Generator or int seed)."""
@@ -32,25 +35,39 @@ def sample_workspace(leg, n, rng=None, return_q=False):
 
 
 def plot_workspace(out_path, legs=registry.LEGS, n=20000, rng=0):
-    """Write a PNG of the sampled workspace (three projections in dh_base) to ``out_path``."""
+    """
+    Write report Fig. 3 to ``out_path`` (PNG): ``n`` sampled foot-tip positions per leg.
+
+    Left a 3-D view, right the front view (x-z), both in dh_base [m]. ``rng``: Generator or
+    int seed; the legs draw from it in turn. Returns ``out_path``.
+    """
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
     rng = np.random.default_rng(rng)
-    fig, axes = plt.subplots(1, 3, figsize=(15, 5))
-    views = ((0, 1, 'x (left) [m]', 'y (backward) [m]'), (0, 2, 'x (left) [m]', 'z (up) [m]'),
-             (1, 2, 'y (backward) [m]', 'z (up) [m]'))
-    for leg, colour in zip(legs, ('tab:blue', 'tab:red')):
+    fig = plt.figure(figsize=(12, 5.5))
+    ax3 = fig.add_subplot(1, 2, 1, projection='3d')
+    ax2 = fig.add_subplot(1, 2, 2)
+    for leg in legs:
         p = sample_workspace(leg, n, rng)
-        for ax, (i, j, xlabel, ylabel) in zip(axes, views):
-            ax.scatter(p[:, i], p[:, j], s=0.5, alpha=0.3, color=colour, label=f'{leg} leg')
-            ax.set_xlabel(xlabel)
-            ax.set_ylabel(ylabel)
-            ax.set_aspect('equal')
-    axes[0].legend(markerscale=10)
-    fig.suptitle(f'HUBO FX-1 foot-tip workspace in dh_base ({n} samples per leg within limits)')
+        colour = LEG_COLOURS[leg]
+        ax3.scatter(p[:, 0], p[:, 1], p[:, 2], s=0.5, alpha=0.3, color=colour,
+                    label=f'{leg} leg')
+        ax2.scatter(p[:, 0], p[:, 2], s=0.5, alpha=0.3, color=colour, label=f'{leg} leg')
+    ax3.set_xlabel('x (left) [m]')
+    ax3.set_ylabel('y (backward) [m]')
+    ax3.set_zlabel('z (up) [m]')
+    ax3.set_title(f'Foot workspace, {n} samples per leg (dh_base)')
+    ax3.legend(markerscale=10)
+    ax2.set_xlabel('x (left) [m]')
+    ax2.set_ylabel('z (up) [m]')
+    ax2.set_title('Front view (x-z)')
+    ax2.set_aspect('equal')
+    ax2.legend(markerscale=10)
+    ax2.grid(alpha=0.3)
+    fig.suptitle('Workspace of the legs within the joint limits (report Fig. 3)')
     fig.tight_layout()
-    fig.savefig(out_path, dpi=100)
+    fig.savefig(out_path, dpi=FIGURE_DPI)
     plt.close(fig)
     return out_path

@@ -6,7 +6,7 @@ velocity [rad/s], header.stamp = the sample time) at ``rate`` Hz, always: while 
 the plan's state at the sample time; when idle (after a non-looping motion ends, or before any:
 the zero stand pose) the held last pose with zero velocity. Sample times lie on a fixed grid
 ``origin + k / rate`` of the node's clock (ROS time: ``use_sim_time`` is honoured); each timer
-tick reads the clock and publishes every grid sample due by then (hubo_trajectory.player), so a
+tick reads the clock and publishes every grid sample due by then (hubo_common.timing), so a
 late tick catches up instead of skipping and the stream neither drifts nor loses samples
 (beyond 0.1 s of stall the oldest are dropped, with a throttled warning). With use_sim_time
 nothing is published before the first /clock message; the initial motion starts at the first
@@ -22,68 +22,36 @@ the start of every further pass, stamped with that pass's start.
 Service ``/hubo/play_motion`` (hubo_interfaces/srv/PlayMotion) switches motion with a blend from
 the current state (hubo_trajectory.motions); a refused request (unknown motion, bad speed,
 unreachable target, joint limits) answers success=false with the reason and changes nothing.
-Parameters: see hubo_trajectory.settings.SPECS (validated on every change).
+Parameters: see hubo_trajectory.settings.SPECS (validated on every change, hubo_common.params).
 """
 
-from builtin_interfaces.msg import Duration as DurationMsg, Time as TimeMsg
-from hubo_common.ros import (joint_trajectory_bytes, PLAN_QOS, restamped, run_node,
-                             seconds_to_duration, SERVICE_QOS, stream_executor, STREAM_QOS)
+from hubo_common.params import NodeParameters
+from hubo_common.ros import (joint_trajectory_bytes, PLAN_QOS, restamped, run_node, SERVICE_QOS,
+                             stream_executor, STREAM_QOS)
+from hubo_common.timing import NS_PER_S, SampleGrid
 from hubo_description import registry
 from hubo_description.model import load_model
 from hubo_interfaces.srv import PlayMotion
-from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
-                                ParameterType, SetParametersResult)
 from rclpy.node import Node
 from sensor_msgs.msg import JointState as JointStateMsg
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from trajectory_msgs.msg import JointTrajectory
 
 from .exceptions import PlanError
+from .messages import plan_message
 from .motions import plan_motion
-from .player import NS, Player, SampleGrid
-from .settings import default_settings, DOUBLE, DOUBLE_ARRAY, INTEGER, SPECS, validate
+from .player import Player
+from .settings import default_settings, motion_settings, SPECS
 
-TYPES = {DOUBLE: ParameterType.PARAMETER_DOUBLE, INTEGER: ParameterType.PARAMETER_INTEGER,
-         DOUBLE_ARRAY: ParameterType.PARAMETER_DOUBLE_ARRAY}
-NODE_ONLY = ('rate', 'initial_motion')
 MAX_CATCH_UP_S = 0.1  # [s] a late tick publishes the samples it missed, up to this much
-
-
-def descriptor(spec):
-    """Build the ParameterDescriptor (type, description, range) of a settings spec."""
-    d = ParameterDescriptor(description=spec.description,
-                            type=TYPES.get(spec.kind, ParameterType.PARAMETER_STRING))
-    if spec.kind == DOUBLE:
-        d.floating_point_range = [FloatingPointRange(from_value=spec.low, to_value=spec.high)]
-    elif spec.kind == INTEGER:
-        d.integer_range = [IntegerRange(from_value=spec.low, to_value=spec.high, step=1)]
-    elif spec.choices:
-        d.additional_constraints = 'one of: ' + ', '.join(repr(c) for c in spec.choices)
-    return d
-
-
-def plan_message(plan, stamp, sample):
-    """Build the JointTrajectory of ``sample`` (PlanSample of ``plan``) stamped ``stamp``."""
-    msg = JointTrajectory(joint_names=list(plan.joint_names))
-    msg.header.stamp = stamp
-    t0 = sample.t[0]
-    msg.points = [JointTrajectoryPoint(
-        positions=q.tolist(), velocities=qd.tolist(), accelerations=qdd.tolist(),
-        time_from_start=seconds_to_duration(t - t0, DurationMsg))
-        for t, q, qd, qdd in zip(sample.t, sample.q, sample.qd, sample.qdd)]
-    return msg
 
 
 class TrajectoryNode(Node):
     """Timer-driven /joint_states publisher plus the /hubo/play_motion service."""
 
     def __init__(self, **kwargs):
-        super().__init__('hubo_trajectory', **kwargs)
+        super().__init__(registry.NODE_TRAJECTORY, **kwargs)
         self.model = load_model()
-        defaults = default_settings()
-        for spec in SPECS:
-            self.declare_parameter(spec.name, defaults[spec.name], descriptor(spec))
-        self.add_on_set_parameters_callback(self._on_set_parameters)
-        self.add_post_set_parameters_callback(self._after_set_parameters)
+        self.params = NodeParameters(self, SPECS, default_settings(), on_change=self._changed)
         self.state_pub = self.create_publisher(JointStateMsg, registry.JOINT_STATES, STREAM_QOS)
         self.plan_pub = self.create_publisher(JointTrajectory, registry.TRAJECTORY, PLAN_QOS)
         self.create_service(PlayMotion, registry.PLAY_MOTION, self._on_play_motion,
@@ -93,45 +61,29 @@ class TrajectoryNode(Node):
         self.msg = JointStateMsg(name=list(self.model.joint_names))
         self.timer, self.grid, self.dropped = None, None, 0
         self._start_timer()
-        self.initial = self.get_parameter('initial_motion').value  # played at the first tick
-
-    def settings(self):
-        """Collect the current values of the motion parameters, as a dict."""
-        out = {}
-        for spec in SPECS:
-            if spec.name not in NODE_ONLY:
-                value = self.get_parameter(spec.name).value
-                out[spec.name] = list(value) if spec.kind == DOUBLE_ARRAY else value
-        return out
+        self.initial = self.params.values['initial_motion']  # played at the first tick
 
     def _start_timer(self):
         if self.timer is not None:
             self.destroy_timer(self.timer)
-        rate = self.get_parameter('rate').value
+        rate = self.params.values['rate']
         self.timer = self.create_timer(1.0 / rate, self._on_timer)
         first_call = self.get_clock().now().nanoseconds + (self.timer.time_until_next_call() or 0)
         self.grid = SampleGrid(rate, first_call, max_catch_up=MAX_CATCH_UP_S * rate)
 
-    def _on_set_parameters(self, params):
-        for p in params:
-            reason = validate(p.name, p.value) if p.name != 'use_sim_time' else None
-            if reason:
-                return SetParametersResult(successful=False, reason=reason)
-        return SetParametersResult(successful=True)
-
-    def _after_set_parameters(self, params):
-        if any(p.name == 'rate' for p in params):
+    def _changed(self, names):
+        if 'rate' in names:
             self._start_timer()
 
     def play(self, motion, loop, speed):
         """Plan and start ``motion`` now; returns (success, message, duration [s])."""
         now = self.get_clock().now()
         try:
-            plan = plan_motion(motion, self.settings(), self.model,
+            plan = plan_motion(motion, motion_settings(self.params.values), self.model,
                                self.player.state_at(now.nanoseconds), loop, speed)
         except PlanError as exc:
             return False, str(exc), 0.0
-        dt = self.get_parameter('plan_dt').value
+        dt = self.params.values['plan_dt']
         self.player.start(plan, now.nanoseconds)
         self.plan_pub.publish(plan_message(plan, now.to_msg(), plan.tabulate(dt)))
         self.body_raw = joint_trajectory_bytes(plan_message(plan, now.to_msg(), plan.tabulate(
@@ -178,16 +130,12 @@ class TrajectoryNode(Node):
             if pass_start is not None and self.body_raw is not None:
                 # The same bytes each pass but the stamp (hubo_dynamics relies on it to skip
                 # recomputing the plan's torques).
-                self.plan_pub.publish(restamped(self.body_raw, *divmod(pass_start, NS)))
+                self.plan_pub.publish(restamped(self.body_raw, *divmod(pass_start, NS_PER_S)))
             state = self.player.state_at(stamp_ns)
-            self.msg.header.stamp = _time_msg(stamp_ns)
+            self.msg.header.stamp.sec, self.msg.header.stamp.nanosec = divmod(stamp_ns, NS_PER_S)
             self.msg.position = state.q.tolist()
             self.msg.velocity = state.qd.tolist()
             self.state_pub.publish(self.msg)
-
-
-def _time_msg(ns):
-    return TimeMsg(sec=ns // NS, nanosec=ns % NS)
 
 
 def main(args=None, placeholder=None):

@@ -2,23 +2,23 @@
 Settings of the trajectory node and its motions: one table of typed, ranged parameters.
 
 The defaults come from ``config/motions.yaml`` and ``config/gait.yaml`` (installed to
-``share/hubo_trajectory/config``); the table below only holds types, units, ranges and
-descriptions. The node declares one ROS parameter per :class:`ParamSpec` and validates every
-change with :func:`validate`; the motion builders receive a plain ``dict`` name -> value.
+``share/hubo_trajectory/config``); the table below (:class:`hubo_common.params.ParamSpec`) only
+holds types, units, ranges, descriptions and where each default is in those files. The node
+declares one ROS parameter per spec, validated on every change; the motion builders receive a
+plain ``dict`` name -> value, checked with :func:`validate`.
 
 Angles in the YAML files are in degrees (keys ending in ``_deg``); the settings (and the ROS
 parameters) are in rad.
 """
 
-from dataclasses import dataclass
 import functools
-import math
 import os
 from pathlib import Path
 
+from hubo_common import params
+from hubo_common.params import DOUBLE, DOUBLE_ARRAY, INTEGER, ParamSpec, STRING
 from hubo_description import registry
 from hubo_description.hermite import Interpolation
-import numpy as np
 import yaml
 
 from .exceptions import PlanError
@@ -26,26 +26,6 @@ from .exceptions import PlanError
 CONFIG_DIR_ENV = 'HUBO_TRAJECTORY_CONFIG_DIR'
 MOTIONS_FILE = 'motions.yaml'
 GAIT_FILE = 'gait.yaml'
-LEGS = registry.LEGS
-FRAMES = ('base_link', 'dh_base')
-
-DOUBLE, INTEGER, STRING, DOUBLE_ARRAY = 'double', 'integer', 'string', 'double_array'
-
-
-@dataclass(frozen=True)
-class ParamSpec:
-    """One parameter: ``key`` is its path in the YAML files (None for node-only parameters)."""
-
-    name: str
-    kind: str
-    description: str
-    low: float = None
-    high: float = None
-    choices: tuple = None
-    length: int = None
-    key: tuple = None
-    degrees: bool = False
-    default: object = None
 
 
 def _d(name, description, low, high, key=None, default=None):
@@ -72,9 +52,9 @@ SPECS = (
     _d('swing.duration', '[s] stand -> target (and target -> stand)', 0.05, 60.0,
        ('swing', 'duration')),
     _d('swing.hold', '[s] hold at the target', 0.0, 60.0, ('swing', 'hold')),
-    ParamSpec('kick.leg', STRING, 'kicking leg', choices=LEGS, key=('kick', 'leg')),
-    ParamSpec('kick.frame', STRING, 'frame of kick.start and kick.target', choices=FRAMES,
-              key=('kick', 'frame')),
+    ParamSpec('kick.leg', STRING, 'kicking leg', choices=registry.LEGS, key=('kick', 'leg')),
+    ParamSpec('kick.frame', STRING, 'frame of kick.start and kick.target',
+              choices=(registry.FRAME_BASE_LINK, registry.FRAME_DH_BASE), key=('kick', 'frame')),
     ParamSpec('kick.start', DOUBLE_ARRAY, '[m] foot-tip start of the kick line', length=3,
               key=('kick', 'start')),
     ParamSpec('kick.target', DOUBLE_ARRAY, '[m] foot-tip target of the kick line', length=3,
@@ -96,7 +76,7 @@ SPECS = (
     _d('walk.pose_duration', '[s] time between successive gait poses', 0.05, 30.0,
        ('gait', 'pose_duration')),
 )
-SPEC_BY_NAME = {spec.name: spec for spec in SPECS}
+SPEC_BY_NAME = params.by_name(SPECS)
 
 
 def config_dir():
@@ -127,28 +107,12 @@ def default_settings(directory=None):
     directory = Path(directory) if directory else config_dir()
     raw = {'gait': load_gait(directory / GAIT_FILE)}
     raw.update(_load_yaml(str(directory / MOTIONS_FILE)))
-    out = {}
-    for spec in SPECS:
-        if spec.key is None:
-            out[spec.name] = spec.default
-            continue
-        value = raw
-        for part in spec.key:
-            value = value[part]
-        out[spec.name] = coerce(spec, value)
-    return out
+    return params.defaults(SPECS, raw)
 
 
-def coerce(spec, value):
-    """Convert a YAML/ROS value to the setting's Python type (list of float, float, int, str)."""
-    if spec.kind == DOUBLE_ARRAY:
-        values = [float(v) for v in value]
-        return [math.radians(v) for v in values] if spec.degrees else values
-    if spec.kind == DOUBLE:
-        return float(value)
-    if spec.kind == INTEGER:
-        return int(value)
-    return str(value)
+def motion_settings(values):
+    """Return the entries of ``values`` that the motions read: all but the node's own (no key)."""
+    return {name: value for name, value in values.items() if SPEC_BY_NAME[name].key is not None}
 
 
 def validate(name, value):
@@ -160,30 +124,7 @@ def validate(name, value):
     >>> validate('rate', 500.0) is None
     True
     """
-    spec = SPEC_BY_NAME.get(name)
-    if spec is None:
-        return f'unknown setting {name!r}'
-    if spec.kind == DOUBLE_ARRAY:
-        try:
-            values = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            return f'{name} must be a list of numbers'
-        if values.shape != (spec.length,):
-            return f'{name} must have {spec.length} values, got {values.size}'
-        if not np.all(np.isfinite(values)):
-            return f'{name} contains NaN or inf'
-        return None
-    if spec.kind in (DOUBLE, INTEGER):
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.number)):
-            return f'{name} must be a number'
-        if not math.isfinite(value):
-            return f'{name} must be finite, got {value}'
-        if not spec.low <= value <= spec.high:
-            return f'{name} = {value} outside [{spec.low}, {spec.high}]'
-        return None
-    if spec.choices is not None and value not in spec.choices:
-        return f'{name} = {value!r} not one of {", ".join(repr(c) for c in spec.choices)}'
-    return None
+    return params.validate(SPEC_BY_NAME, name, value)
 
 
 def check_settings(settings):

@@ -3,8 +3,9 @@
 import math
 import time
 
-from hubo_common.ros import duration_to_seconds, PLAN_QOS, STREAM_QOS
+from hubo_common.ros import PLAN_QOS, STREAM_QOS
 from hubo_common.testing import node_process, wait_for
+from hubo_common.timing import duration_to_seconds
 from hubo_description import registry
 from hubo_description.model import load_model
 from hubo_trajectory.client import play_motion

@@ -3,8 +3,9 @@
 import time
 
 from builtin_interfaces.msg import Time
-from hubo_common.ros import duration_to_seconds, PLAN_QOS, STREAM_QOS
+from hubo_common.ros import PLAN_QOS, STREAM_QOS
 from hubo_common.testing import node_process, wait_for
+from hubo_common.timing import duration_to_seconds
 from hubo_description import registry
 import numpy as np
 import rclpy

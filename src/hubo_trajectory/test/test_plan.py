@@ -93,19 +93,6 @@ def test_spline_segment_interpolates_with_zero_end_velocity(method):
         SplineSegment(np.array([0.0, 0.0, 1.0]), np.zeros((3, 2)))
 
 
-def test_sample_grid_catches_up_and_restarts():
-    from hubo_trajectory.player import SampleGrid
-    grid = SampleGrid(200.0, origin_ns=10_000, max_catch_up=3)
-    assert grid.period_ns == 5_000_000
-    assert grid.due(10_000) == ([10_000], 0)
-    assert grid.due(10_000 + 4_900_000) == ([], 0)            # next sample not due yet
-    assert grid.due(10_000 + 5_100_000) == ([5_010_000], 0)
-    stamps, dropped = grid.due(10_000 + 31_000_000)           # a 26 ms stall: 3 kept
-    assert stamps == [20_010_000, 25_010_000, 30_010_000] and dropped == 2  # k = 2, 3
-    assert grid.due(10_000 + 31_000_000) == ([], 0)
-    assert grid.due(5_000) == ([5_000], 0)                    # clock went back: new grid
-
-
 def test_player_uses_the_plan_started_by_each_stamp():
     from hubo_trajectory.player import Player
     first = two_segment_plan()
@@ -121,12 +108,3 @@ def test_player_uses_the_plan_started_by_each_stamp():
     assert player.new_pass(2_900_000_000) is None
     assert player.new_pass(3_100_000_000) == 3_000_000_000
     assert player.new_pass(3_200_000_000) is None
-
-
-def test_sample_grid_restarts_on_a_clock_jump():
-    from hubo_trajectory.player import SampleGrid
-    grid = SampleGrid(1000.0, origin_ns=0, max_catch_up=100)
-    assert grid.due(2_300_000) == ([2_000_000], 0)  # a late first call starts the grid
-    assert grid.due(1000 * 1_000_000_000) == ([1000 * 1_000_000_000], 0)  # sim time started
-    assert grid.jumps == 1
-    assert grid.due(1000 * 1_000_000_000 + 1_000_000) == ([1000 * 1_000_000_000 + 1_000_000], 0)

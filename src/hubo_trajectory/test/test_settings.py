@@ -2,7 +2,7 @@
 
 import math
 
-from hubo_trajectory.settings import default_settings, SPECS, validate
+from hubo_trajectory.settings import default_settings, motion_settings, SPECS, validate
 import pytest
 
 
@@ -28,3 +28,10 @@ def test_every_default_is_valid():
 ])
 def test_bad_values_have_a_reason(name, value, reason):
     assert reason in validate(name, value)
+
+
+def test_motion_settings_leave_out_the_node_only_parameters():
+    defaults = default_settings()
+    assert set(motion_settings(defaults)) == set(defaults) - {'rate', 'initial_motion'}
+    assert validate('kick.frame', 'dh_base') is None
+    assert 'not one of' in validate('kick.frame', 'world')

@@ -1,0 +1,148 @@
+"""
+The torque stream's per-message logic, without ROS: parameters, joint order, sample arrays.
+
+A /joint_states sample gives q [rad] and optionally qd [rad/s] of the 12 suite joints in any
+order (:class:`JointOrder` maps them to the suite order); its acceleration qdd [rad/s^2] comes from
+the plan it matches or from the filtered finite difference, per :class:`AccelerationSource`
+(:func:`sample_motion`); :func:`leg_torques` gives the torques. A message that cannot be used
+raises :class:`Rejected`, whose text is the kind of problem the node counts and logs.
+"""
+
+import enum
+
+from hubo_common.params import DOUBLE, DOUBLE_ARRAY, ParamSpec, STRING
+from hubo_common.timing import duration_to_seconds
+from hubo_description import registry
+import numpy as np
+
+from .rnea import rnea_fast
+
+
+class AccelerationSource(enum.Enum):
+    """Where the acceleration of a sample comes from."""
+
+    AUTO = 'auto'                        # plan when the sample matches it, else finite difference
+    PLAN = 'plan'                        # plan only: unmatched samples are skipped
+    FINITE_DIFFERENCE = 'finite_difference'
+
+
+_MASS_TEXT = '6 link masses [kg] >= 0, DH order (default: the model file estimates), '
+
+SPECS = (
+    ParamSpec('gravity', DOUBLE, 'gravity [m/s^2], base acceleration +g along z0', 0.0, 100.0),
+    *(ParamSpec(f'link_masses_{side}', DOUBLE_ARRAY, f'{_MASS_TEXT}{side} leg', low=0.0,
+                length=6) for side in registry.LEGS),
+    ParamSpec('acceleration_source', STRING, 'auto (plan when matched, else finite difference) '
+              '| plan (unmatched samples skipped) | finite_difference',
+              choices=tuple(s.value for s in AccelerationSource),
+              default=AccelerationSource.AUTO.value),
+    ParamSpec('filter_time_constant', DOUBLE, 'finite-difference low-pass time constant [s]',
+              0.0, 10.0, default=0.01),
+    ParamSpec('plan_position_tolerance', DOUBLE, 'plan match tolerance on positions [rad]',
+              1e-12, 1.0, default=1e-5),
+    ParamSpec('plan_velocity_tolerance', DOUBLE, 'plan match tolerance on velocities [rad/s]',
+              1e-12, 10.0, default=1e-4),
+)
+"""The node's parameters; gravity and the link masses default to the model's (model_defaults)."""
+
+
+def model_defaults(model):
+    """Return the defaults of :data:`SPECS` that come from ``model`` (RobotModel)."""
+    out = {'gravity': model.gravity}
+    out.update({f'link_masses_{side}': model.legs[side].link_mass.tolist()
+                for side in registry.LEGS})
+    return out
+
+
+class Rejected(ValueError):
+    """A message that cannot be used; the text is its kind ('unknown joint names', ...)."""
+
+
+class JointOrder:
+    """
+    Index of each suite joint in a message's joint names; the last order is cached.
+
+    >>> order = JointOrder(['a', 'b'])
+    >>> order(['b', 'a']).tolist()
+    [1, 0]
+    >>> order(['a', 'c'])
+    Traceback (most recent call last):
+    ...
+    hubo_dynamics.stream.Rejected: unknown joint names
+    """
+
+    def __init__(self, names):
+        """Map to the suite joint ``names`` (in suite order)."""
+        self.names = tuple(names)
+        self._index = {name: i for i, name in enumerate(self.names)}
+        self._cache = (None, None)
+
+    def __call__(self, names):
+        """Return the index array into ``names`` of each suite joint; Rejected if there is none."""
+        names = tuple(names)
+        if self._cache[0] == names:
+            return self._cache[1]
+        if any(n not in self._index for n in names):
+            raise Rejected('unknown joint names')
+        if len(set(names)) != len(names) or len(names) != len(self.names):
+            raise Rejected('missing or duplicate joints')
+        order = np.array([names.index(n) for n in self.names])
+        self._cache = (names, order)
+        return order
+
+
+def joint_arrays(order, position, velocity):
+    """
+    Return (q, qd) in suite order of a JointState's arrays (qd None without velocities).
+
+    Rejected: array lengths that do not match the names, or NaN/inf.
+    """
+    n = len(order)
+    if len(position) != n or len(velocity) not in (0, n):
+        raise Rejected('wrong array lengths')
+    q = np.asarray(position, dtype=float)[order]
+    qd = np.asarray(velocity, dtype=float)[order] if len(velocity) else None
+    if not np.all(np.isfinite(q)) or (qd is not None and not np.all(np.isfinite(qd))):
+        raise Rejected('non-finite values')
+    return q, qd
+
+
+def sample_motion(source, differentiator, plan, stamp, q, qd):
+    """
+    Return (qd, qdd) used for the torques of a sample at ``stamp`` [s].
+
+    ``differentiator`` (FilteredDifferentiator) always sees the sample, so that its filter is
+    current when the source changes; ``plan`` (hubo_dynamics.plan.Plan or None) gives qdd when
+    the sample matches it and the source allows it. Rejected when the source is
+    :attr:`AccelerationSource.PLAN` and no plan gives the acceleration.
+    """
+    qd_used, qdd, _ = differentiator.update(stamp, q, qd)
+    if source is not AccelerationSource.FINITE_DIFFERENCE and qd is not None \
+            and plan is not None:
+        t, qdd_plan = plan.match(q, qd, stamp)
+        if t is not None:
+            return qd_used, qdd_plan
+        if source is AccelerationSource.PLAN:
+            raise Rejected('sample does not match the plan')
+    elif source is AccelerationSource.PLAN:
+        raise Rejected('no plan (or no velocities) for acceleration_source=plan')
+    return qd_used, qdd
+
+
+def leg_torques(legs, gravity, q, qd, qdd):
+    """Joint torques [N m] (12,) of both legs: ``legs`` {side: LegDynamics}, gravity [m/s^2]."""
+    return np.concatenate([rnea_fast(legs[side], q[k:k + 6], qd[k:k + 6], qdd[k:k + 6], gravity)
+                           for side, k in zip(registry.LEGS, (0, 6))])
+
+
+def plan_arrays(points, order):
+    """
+    Return (times [s], positions, velocities, accelerations (K, n)) of JointTrajectoryPoints.
+
+    The columns in suite order (``order`` from :class:`JointOrder`). ValueError or IndexError
+    for ragged or missing arrays.
+    """
+    fields = [np.array([getattr(pt, f) for pt in points], dtype=float)
+              for f in ('positions', 'velocities', 'accelerations')]
+    times = [duration_to_seconds(pt.time_from_start) for pt in points]
+    return (times, *(x[:, order] for x in fields))
