@@ -80,11 +80,11 @@ def fig_foot_positions(rec, model, out):
     plt = _plt()
     t = js.times - rec.t0
     fig, axes = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
-    for leg, style in (('left', '-'), ('right', '--')):
+    for leg, style in zip(registry.LEGS, ('-', '--')):
         q = js.array('position', _leg_names(model, leg))
         ok = np.all(np.isfinite(q), axis=1)
         p = np.full((len(t), 3), np.nan)
-        p[ok] = point_from_dh_base(foot_position(leg, q[ok]), 'base_link')
+        p[ok] = point_from_dh_base(foot_position(leg, q[ok]), registry.FRAME_BASE_LINK)
         for k, (ax, axis) in enumerate(zip(axes, ('x (forward)', 'y (left)', 'z (up)'))):
             ax.plot(t, p[:, k], style, label=f'{leg} foot')
             ax.set_ylabel(f'{axis} [m]')
@@ -128,7 +128,7 @@ def fig_torques_per_motion(rec, model, out):
 def fig_walk_poses(rec, model, out):
     """Left-leg torques [N m] for each pose transition of the first walk plan (Figs. 10-15)."""
     tq = rec.stream(registry.JOINT_TORQUES)
-    walks = [w for w in rec.motion_windows() if w[0] == 'walk']
+    walks = [w for w in rec.motion_windows() if w[0] == registry.MOTION_WALK]
     if tq is None or not walks:
         return None
     plan = gait_plan(walks[0][3])
@@ -138,7 +138,7 @@ def fig_walk_poses(rec, model, out):
     start = plan['t'] - rec.t0
     plt = _plt()
     t = tq.times - rec.t0 - start
-    names = _leg_names(model, 'left')
+    names = _leg_names(model, registry.LEG_LEFT)
     tau = tq.array('effort', names)
     cols = 3
     rows = int(np.ceil(len(segments) / cols))

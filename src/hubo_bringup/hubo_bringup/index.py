@@ -3,6 +3,8 @@
 import html
 from pathlib import Path
 
+from hubo_description import registry
+
 DESCRIPTIONS = {
     'joint_angles.png': 'Joint angles of both legs over the recording (/joint_states); '
                         'shaded: the motions played.',
@@ -17,8 +19,9 @@ DESCRIPTIONS = {
     'ik_demo.png': "Report's open-loop pinv(J) IK of the right leg, joint and foot paths "
                    '(report Fig. 5).',
 }
-TORQUE_FIGURES = {'stand': ' (report Fig. 7)', 'swing': ' (Fig. 8)', 'kick': ' (Fig. 9)',
-                  'walk': ' (Figs. 10-15 overview)'}
+TORQUE_FIGURES = {registry.MOTION_STAND: ' (report Fig. 7)', registry.MOTION_SWING: ' (Fig. 8)',
+                  registry.MOTION_KICK: ' (Fig. 9)',
+                  registry.MOTION_WALK: ' (Figs. 10-15 overview)'}
 
 
 def describe(path):

@@ -26,6 +26,7 @@ import sys
 import time
 
 from hubo_common import dds
+from hubo_description import registry
 
 from .schedule import Playlist
 from .suite import (child_environment, default_params_file, module_available, node_command, NODES,
@@ -48,7 +49,7 @@ def build_parser():
     p.add_argument('--only', default='', help='comma-separated nodes to start '
                    f'({", ".join(NODES)}); default all')
     p.add_argument('--without', default='', help='comma-separated nodes not to start')
-    p.add_argument('--motion', default='walk',
+    p.add_argument('--motion', default=registry.MOTION_WALK,
                    help='motion(s) to play, comma-separated, or "all" (default walk); '
                         '"none" plays nothing')
     p.add_argument('--duration', type=float, default=None,

@@ -8,12 +8,13 @@ line; the joint path and the foot path it gives are what Fig. 5 shows.
 
 from typing import NamedTuple
 
+from hubo_description import registry
 import numpy as np
 
 from .ik import IKResult, solve_ik
 from .kinematics import foot_position
 
-IK_DEMO_LEG = 'right'
+IK_DEMO_LEG = registry.LEG_RIGHT
 IK_START_DH = (-0.125, 0.23, -1.21)     # [m] in dh_base, report section C, Fig. 5
 IK_TARGET_DH = (-0.5, -0.6, -0.5)       # [m] in dh_base
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from .kinematics import foot_position, get_leg
 
-LEG_COLOURS = {'left': 'tab:blue', 'right': 'tab:red'}
+LEG_COLOURS = {registry.LEG_LEFT: 'tab:blue', registry.LEG_RIGHT: 'tab:red'}
 FIGURE_DPI = 110    # the resolution of the report's figures
 
 

@@ -44,7 +44,7 @@ SPECS = (
        ('plan_dt',)),
     _d('stand.duration', '[s] stand hold time', 0.05, 3600.0, ('stand', 'duration')),
     ParamSpec('swing.legs', STRING, 'legs that swing (the other one stands)',
-              choices=('left', 'right', 'both'), key=('swing', 'legs')),
+              choices=registry.LEGS + ('both',), key=('swing', 'legs')),
     ParamSpec('swing.target_left', DOUBLE_ARRAY, '[rad] left swing target, DH order', length=6,
               key=('swing', 'target_left_deg'), degrees=True),
     ParamSpec('swing.target_right', DOUBLE_ARRAY, '[rad] right swing target, DH order',
