@@ -27,6 +27,8 @@ import struct
 import threading
 import time
 
+from hubo_bringup.main import build_parser
+from hubo_bringup.supervisor import STANDBY_READY
 from hubo_bringup.testing import EntryScriptRun
 from hubo_description import registry
 
@@ -293,13 +295,24 @@ def _wait_output(watcher, topic, t_after, timeout):
     return None
 
 
+def _wait_standbys_ready(run, count, timeout):
+    """Wait up to ``timeout`` [s] until ``count`` standbys have printed STANDBY_READY in all."""
+    deadline = time.monotonic() + timeout
+    while run.text.count(STANDBY_READY) < count:
+        if time.monotonic() > deadline or run.proc.poll() is not None:
+            return False
+        time.sleep(0.05)
+    return True
+
+
 def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_timeout=60.0,
                    restart_timeout=10.0, log=None, bringup_args=()):
     """
     Walk with recording, SIGKILL each of ``victims`` in turn, then SIGINT; the figures.
 
     After each kill: wait (at most ``restart_timeout`` [s]) for the node's output, then
-    ``settle`` [s] of running before the next kill; ``tail`` [s] more after the last one.
+    ``settle`` [s] of running and until the warm standbys are all ready again (at most
+    ``ready_timeout`` [s]) before the next kill; ``tail`` [s] more after the last one.
     ``bringup_args``: more arguments of the entry script (``--no-standby``: cold restarts).
     """
     log = log or (lambda text: None)
@@ -314,7 +327,14 @@ def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_
         if _wait_output(watcher, registry.COMPUTE_FK, time.time() - 1.0, 10.0) is None:
             raise RuntimeError('no FK answer before the kills')
         time.sleep(settle)
-        for name in victims:
+        options = build_parser().parse_args(list(bringup_args))
+        standbys = 0 if options.no_standby else max(0, options.standbys)
+        for done, name in enumerate(victims):
+            # Each kill meets a ready warm standby, as a single failure would: the one used by
+            # the previous kill is replaced by a fresh one, whose start-up (imports, discovery)
+            # takes 1-5 s here, longer than the settle time on a slow VM.
+            if standbys and not _wait_standbys_ready(run, standbys + done, ready_timeout):
+                log(f'{name}: fewer than {standbys} warm standbys ready; killing anyway')
             victim = run.child(name)
             if victim is None:
                 raise RuntimeError(f'no process for {name}:\n{run.text}')
