@@ -35,6 +35,7 @@ import json
 import os
 import runpy
 import select
+import signal
 import sys
 import time
 
@@ -91,6 +92,10 @@ def wait_for_line(stream, running, on_idle):
     return None
 
 
+def _exit_at_once(signum, frame):
+    os._exit(0)
+
+
 def main(argv=None):
     """Entry point: preload, create the participant, wait for a node to become."""
     p = argparse.ArgumentParser(prog='hubo_bringup.standby', description=__doc__.strip(),
@@ -100,12 +105,17 @@ def main(argv=None):
                    'is printed once all are visible (or after %g s)' % READY_TIMEOUT_S)
     args = p.parse_args(argv)
     t0 = time.monotonic()
-    # As run_node does, before the slow imports: a signal only requests the stop.
-    from hubo_common import shutdown
-    shutdown.install()
+    # While it imports, the standby holds nothing a stop must clean up, and the imports take
+    # seconds on a slow VM (past the supervisor's kill timeout): a stop request exits at once.
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, _exit_at_once)
     import rclpy
     from rclpy.signals import SignalHandlerOptions
     failed = preload([m for m in args.preload.split(',') if m])
+    # From here on as run_node does: a signal only requests the stop, so one that comes while
+    # the standby becomes a node is not lost.
+    from hubo_common import shutdown
+    shutdown.install()
     rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
     placeholder = rclpy.create_node(f'_hubo_standby_{os.getpid()}', enable_rosout=False,
                                     start_parameter_services=False)

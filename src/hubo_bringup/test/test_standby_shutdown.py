@@ -97,3 +97,29 @@ def test_a_waiting_standby_stops_cleanly(signum):
             proc.wait()
     assert code == 0, first + out
     assert unclean_lines(first + out) == [], first + out
+
+
+@SIGNALS
+def test_a_standby_stopped_while_it_imports_exits_at_once(tmp_path, signum):
+    """A stop during the preload (seconds on a slow VM) exits at once: code 0, nothing said."""
+    (tmp_path / 'slow_import_probe.py').write_text(
+        'import sys, time\nprint("importing", flush=True)\ntime.sleep(30.0)\n')
+    env = child_env('hubo_bringup.standby')
+    env['PYTHONPATH'] = f'{tmp_path}:{env["PYTHONPATH"]}'
+    proc = subprocess.Popen(
+        [sys.executable, '-m', 'hubo_bringup.standby', '--preload', 'slow_import_probe'],
+        env=env, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        text=True)
+    try:
+        assert proc.stdout.readline().strip() == 'importing'
+        t_signal = time.monotonic()
+        proc.send_signal(signum)
+        code = proc.wait(timeout=STOP_TIMEOUT_S)
+        took = time.monotonic() - t_signal
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    rest = proc.stdout.read()
+    assert code == 0 and rest == '', (code, rest)
+    assert took < 2.0, took      # the supervisor's kill timeout; the import had 30 s left
