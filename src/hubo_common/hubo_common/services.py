@@ -12,7 +12,9 @@ import rclpy
 
 from .ros import SERVICE_QOS, SPIN_PERIOD_S
 
-WAIT_STEP_S = 0.05      # [s] spin slice while the service is not yet discovered
+# [s] spin_once slice while the service is not yet discovered, and of rclpy's own executors
+# while an answer is awaited.
+SPIN_SLICE_S = 0.05
 
 
 class ServiceUnavailable(TimeoutError):
@@ -47,7 +49,7 @@ def wait_for_future(executor, future, timeout):
         if events:
             executor.spin_until_future_complete(future, timeout_sec=min(left, SPIN_PERIOD_S))
         else:
-            executor.spin_once(timeout_sec=min(left, 0.05))
+            executor.spin_once(timeout_sec=min(left, SPIN_SLICE_S))
     return future.done()
 
 
@@ -67,7 +69,7 @@ def call(client, request, executor, wait_timeout, call_timeout=None):
             raise ServiceUnavailable(
                 f'service {name} not available after {wait_timeout:g} s: is the node running '
                 f'(ROS_DOMAIN_ID={os.environ.get("ROS_DOMAIN_ID", "0")})?')
-        executor.spin_once(timeout_sec=WAIT_STEP_S)
+        executor.spin_once(timeout_sec=SPIN_SLICE_S)
     if call_timeout is None:
         call_timeout = max(0.0, deadline - time.monotonic())
     future = client.call_async(request)
