@@ -1,5 +1,6 @@
 """
-Every import of a suite module resolves: in src/, test/ and bench/, at top level and in functions.
+Every import of a suite module resolves (in src/, test/ and bench/, at top level and in
+functions), and a node start imports no batch-only module.
 
 Imports inside functions (the benches' and the shells' lazy imports) run only on their code
 path, so a module that moved shows up there only when that path runs. This reads every file's
@@ -10,6 +11,7 @@ import ast
 import importlib
 from pathlib import Path
 import subprocess
+import sys
 
 import pytest
 
@@ -67,3 +69,32 @@ def test_every_suite_import_resolves(rel):
                 suite_imports((ROOT / rel).read_text())
                 if (why := unresolved(module, name))]
     assert not problems, '\n'.join(problems)
+
+
+# Modules a node never needs at run time whose import costs 0.5-2.5 s each on this machine
+# (scipy.signal alone 2.5 s): every node start, warm standby and restart pays for what its
+# module imports at top level. Where a core needs them, it imports them in the function.
+SLOW_BATCH_MODULES = ('scipy.signal', 'scipy.interpolate', 'scipy.special', 'scipy.optimize',
+                      'matplotlib', 'pinocchio', 'rosbags')
+NODE_MODULES = ('hubo_kinematics.node', 'hubo_trajectory.node', 'hubo_dynamics.node',
+                'hubo_vibration.node', 'hubo_bringup.standby', 'hubo_bringup.main')
+
+
+def modules_loaded_by(module):
+    """Names in sys.modules after a fresh interpreter imports ``module``."""
+    code = f'import sys, {module}; print(" ".join(sys.modules))'
+    out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                         check=True).stdout
+    return set(out.split())
+
+
+def test_the_module_check_can_fail():
+    assert 'scipy.signal' in modules_loaded_by('scipy.signal')
+
+
+@pytest.mark.parametrize('module', NODE_MODULES)
+def test_a_node_start_imports_no_batch_only_module(module):
+    loaded = modules_loaded_by(module)
+    slow = sorted(m for m in loaded
+                  if any(m == s or m.startswith(s + '.') for s in SLOW_BATCH_MODULES))
+    assert slow == [], f'{module} imports {slow[:5]}'

@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 from hubo_description.hermite import (hermite_coefficients, hermite_to_power, Interpolation,
                                       power_evaluate)
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline, CubicSpline, PchipInterpolator
 
 from .exceptions import JointLimitError, PlanError
 
@@ -102,6 +101,9 @@ class SplineSegment:
         positions = np.asarray(self.positions, dtype=float)
         if times[0] != 0.0 or np.any(np.diff(times) <= 0.0):
             raise PlanError('spline sample times must start at 0 and increase strictly')
+        # Imported here: scipy.interpolate takes 1.5 s to import, paid by every node start
+        # although only the Cartesian kick builds a spline.
+        from scipy.interpolate import CubicHermiteSpline, CubicSpline, PchipInterpolator
         if self.method == SPLINE_C2:
             spline = CubicSpline(times, positions, axis=0, bc_type='clamped')
         elif self.method == SPLINE_PCHIP:

@@ -49,7 +49,6 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from scipy.special import lambertw
 
 FEEDFORWARD_MODES = ('inverse', 'unity')
 
@@ -198,6 +197,7 @@ def settling_time_critical(wc, tol=0.02):
     >>> round(settling_time_critical(30.0), 5)
     0.19446
     """
+    from scipy.special import lambertw    # 0.6 s to import; the node does not need it
     x = -1.0 - float(np.real(lambertw(-tol / math.e, k=-1)))
     return x / wc
 

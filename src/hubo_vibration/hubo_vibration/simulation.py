@@ -32,7 +32,6 @@ import math
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from .controller import OPEN_LOOP
 from .plant import AXES
@@ -136,8 +135,10 @@ def simulate(loop, xi0, r):
     powers = matrix_powers(loop.phi, n)
     states = powers @ np.asarray(xi0, dtype=float)
     if n and np.any(r):
+        # Imported here: scipy.signal takes 2.5 s to import, and the node never simulates.
+        from scipy.signal import fftconvolve
         h = powers[:n] @ loop.gamma                                      # (N, 3)
-        forced = scipy.signal.fftconvolve(h, r[:, None], axes=0)[:n]    # sum_j h_{k-j} r_j
+        forced = fftconvolve(h, r[:, None], axes=0)[:n]    # sum_j h_{k-j} r_j
         states[1:] += forced
     return states
 
