@@ -7,8 +7,10 @@ standbys, the recorder) walks for a second or two, then gets SIGINT (Ctrl-C) or 
 'FATAL', 'Traceback' or 'Exception in' (hubo_common.shutdown.UNCLEAN_MARKS), every child must
 stop on the forwarded signal (no "still running: sending SIGTERM"), and the exit code must be
 0. The failure this guards against was intermittent (a stream node's callback published after
-rclpy's signal handler had shut its context down; the EventsExecutor logged it as FATAL), so
-each signal runs REPEATS times, stopped at different moments of the walk. One more case stops
+rclpy's signal handler had shut its context down; the EventsExecutor logged it as FATAL). Each
+node's own shutdown test repeats every signal at 1 kHz, three times, at different moments
+(``src/*/test/test_node_shutdown.py``); here each signal stops the whole suite once, at its own
+moment of the walk (WALK_S), because a suite start costs 20 s of CI. One more case stops
 the suite after the trajectory node was SIGKILLed and came back in a warm standby: the standby
 process, now the node, must stop as cleanly. Private domain 25 (+ HUBO_TEST_DOMAIN_OFFSET).
 """
@@ -26,8 +28,7 @@ MISSING = missing_nodes()
 pytestmark = pytest.mark.skipif(bool(MISSING), reason=f'node modules missing: {MISSING}')
 
 DOMAIN = 25
-REPEATS = 3
-WALK_S = (1.0, 1.7, 2.4)    # [s] walked before the signal, per repeat
+WALK_S = {signal.SIGINT: 1.0, signal.SIGTERM: 1.7}    # [s] walked before the signal
 STOP_TIMEOUT_S = 30.0
 
 
@@ -54,12 +55,11 @@ def assert_clean(run, code):
     assert re.search(r'\[bringup\] stopped in [0-9.]+ s; exit code 0', text), text
 
 
-@pytest.mark.parametrize('repeat', range(REPEATS))
 @pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
-def test_stopping_the_walking_suite_is_clean(tmp_path, signum, repeat):
+def test_stopping_the_walking_suite_is_clean(tmp_path, signum):
     run = start(tmp_path / 'bag')
     try:
-        time.sleep(WALK_S[repeat % len(WALK_S)])
+        time.sleep(WALK_S[signum])
         code = stop(run, signum)
     finally:
         run.stop()

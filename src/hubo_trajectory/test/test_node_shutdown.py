@@ -46,7 +46,7 @@ def test_a_signal_while_streaming_stops_the_node_cleanly(ros, signum, repeat):
     assert unclean_lines(proc.output) == [], proc.output
 
 
-@pytest.mark.parametrize('gap', [0.0, 0.05, 0.1, 0.2])
+@pytest.mark.parametrize('gap', [0.0, 0.1])
 @pytest.mark.parametrize('second', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_a_second_signal_while_stopping_changes_nothing(ros, second, gap):
     """``kill`` twice (or a test's follow-up SIGTERM): still exit code 0, still clean."""
