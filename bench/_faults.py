@@ -283,6 +283,19 @@ class KillNodesResult:
     exit_code: int = None
     stop_s: float = None
     text: str = ''
+    timed_lines: list = field(default_factory=list)    # [(wall time [s], line)] of the run
+
+    def around(self, t, before=3.0, after=3.0):
+        """
+        What happened near wall time ``t`` [s], as text for a failed assertion.
+
+        The kills (seconds relative to ``t``) and the entry script's lines within
+        [t - before, t + after] (supervisor, standbys and nodes), each with its time from ``t``.
+        """
+        kills = ', '.join(f'{k.node} {k.t_kill - t:+.2f} s' for k in self.kills)
+        lines = [f'{tl - t:+7.2f} {line}' for tl, line in self.timed_lines
+                 if t - before <= tl <= t + after]
+        return f'kills: {kills}\n' + '\n'.join(lines)
 
 
 def _wait_output(watcher, topic, t_after, timeout):
@@ -367,7 +380,7 @@ def kill_nodes_run(bag, domain_id, victims=VICTIMS, settle=2.0, tail=3.0, ready_
     finally:
         if run is not None:
             run.stop()
-            res.text = run.text
+            res.text, res.timed_lines = run.text, run.timed_lines()
         watcher.close()
     compare(res, read_bag_streams(bag), watcher.received)
     return res

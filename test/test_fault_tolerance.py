@@ -104,7 +104,9 @@ def test_the_bag_has_gaps_only_at_the_restarts(kill_run):
     for topic in faults.STREAMS:
         # Away from the kills: stalls only (the VM, DDS; 0.34 s is common, docs/benchmarks.md).
         elsewhere = res.gaps_elsewhere[topic]
-        assert all(g < STALL_BOUND_S for g, _ in elsewhere), (topic, elsewhere)
+        long = [(g, t) for g, t in elsewhere if g >= STALL_BOUND_S]
+        assert not long, (topic, elsewhere, res.windows[topic],
+                          '\n'.join(res.around(t, after=g + 1.0) for g, t in long))
         # At a kill: the bag resumes with the stream, no later than the separate subscriber
         # sees it again, so the bag's gap there is the outage of the restart and no longer.
         at_kills = res.restart_gaps[topic]
