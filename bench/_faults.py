@@ -68,7 +68,7 @@ def header_stamp_ns(raw):
     >>> header_stamp_ns(bytes([0, 1, 0, 0]) + struct.pack('<iI', 2, 5))
     2000000005
     """
-    from hubo_common.ros import header_stamp
+    from hubo_common.cdr import header_stamp
     sec, nsec = header_stamp(raw)
     return sec * 1_000_000_000 + nsec
 

@@ -16,6 +16,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
 from . import shutdown
+from .cdr import skip_doubles, skip_string
 from .timing import duration_parts
 
 # Streams (/joint_states, torques, vibration): reliable with a deep queue, so that the 12-22 ms
@@ -58,55 +59,6 @@ def seconds_to_duration(t, duration_type):
     return duration_type(sec=sec, nanosec=nanosec)
 
 
-# header.stamp (int32 sec, uint32 nanosec) of a serialized message that starts with a Header:
-# CDR bytes 4..12, after the 4-byte encapsulation header (whose second byte says the order).
-STAMP_BYTES = slice(4, 12)
-
-
-def _stamp_format(raw):
-    return '<iI' if raw[1] & 1 else '>iI'
-
-
-def header_stamp(raw):
-    """
-    ``(sec, nanosec)`` of the header stamp of a serialized message (CDR, little or big endian).
-
-    >>> header_stamp(bytes([0, 1, 0, 0]) + struct.pack('<iI', 2, 5) + bytes(4))
-    (2, 5)
-    """
-    return struct.unpack_from(_stamp_format(raw), raw, STAMP_BYTES.start)
-
-
-def restamped(raw, sec, nanosec):
-    """
-    Return serialized message ``raw`` with its header stamp set to ``sec``, ``nanosec``.
-
-    Republishing a large message restamped costs microseconds; converting and serializing it
-    again costs milliseconds (a 600-point JointTrajectory: 15-30 ms here).
-
-    >>> header_stamp(restamped(bytes([0, 1, 0, 0]) + bytes(8) + b'xyz', 7, 9))
-    (7, 9)
-    """
-    return (raw[:STAMP_BYTES.start] + struct.pack(_stamp_format(raw), sec, nanosec)
-            + raw[STAMP_BYTES.stop:])
-
-
-def _cdr_skip_doubles(raw, pos):
-    """Offset after a CDR sequence<float64> at ``pos`` (payload offsets: 0 after the header)."""
-    pos += -pos % 4
-    (count,) = struct.unpack_from('<I' if raw[1] & 1 else '>I', raw, 4 + pos)
-    pos += 4
-    if count:
-        pos += -pos % 8
-    return pos + 8 * count
-
-
-def _cdr_skip_string(raw, pos):
-    pos += -pos % 4
-    (length,) = struct.unpack_from('<I' if raw[1] & 1 else '>I', raw, 4 + pos)
-    return pos + 4 + length
-
-
 def joint_trajectory_bytes(msg):
     """
     Serialize a trajectory_msgs/JointTrajectory exactly (CDR): what ``publish(msg)`` would send.
@@ -123,18 +75,18 @@ def joint_trajectory_bytes(msg):
     from rclpy.serialization import serialize_message
     raw = serialize_message(msg)
     order = '<I' if raw[1] & 1 else '>I'
-    pos = _cdr_skip_string(raw, 8)                       # stamp, frame_id
+    pos = skip_string(raw, 8)                            # stamp, frame_id
     pos += -pos % 4
     (names,) = struct.unpack_from(order, raw, 4 + pos)
     pos += 4
     for _ in range(names):
-        pos = _cdr_skip_string(raw, pos)
+        pos = skip_string(raw, pos)
     pos += -pos % 4
     (points,) = struct.unpack_from(order, raw, 4 + pos)
     pos += 4
     for _ in range(points):
         for _ in range(4):                               # positions ... effort
-            pos = _cdr_skip_doubles(raw, pos)
+            pos = skip_doubles(raw, pos)
         pos += -pos % 4
         pos += 8                                         # time_from_start
     return raw[:4 + pos]

@@ -1,6 +1,7 @@
 """Serialized-message helpers of hubo_common.ros against an independent CDR codec (rosbags)."""
 
-from hubo_common.ros import header_stamp, joint_trajectory_bytes, restamped
+from hubo_common.cdr import header_stamp, restamped
+from hubo_common.ros import joint_trajectory_bytes
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message
