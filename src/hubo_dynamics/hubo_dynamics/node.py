@@ -15,10 +15,10 @@ every 5 s) and skipped.
 import collections
 import time
 
+from hubo_common.cdr import (header_stamp, JointStateReader, JointStateWriter, restamped,
+                             STAMP_BYTES)
 from hubo_common.params import NodeParameters
-from hubo_common.ros import (header_stamp, joint_trajectory_bytes, PLAN_QOS, restamped, run_node,
-                             STAMP_BYTES, stream_executor, STREAM_QOS)
-from hubo_common.timing import duration_to_seconds
+from hubo_common.ros import joint_trajectory_bytes, PLAN_QOS, run_node, stream_executor, STREAM_QOS
 from hubo_description import registry
 from hubo_description.errors import PlanError
 from hubo_description.model import load_model
@@ -28,7 +28,6 @@ from hubo_dynamics.plan import Plan
 from hubo_dynamics.robot import rnea_robot
 from hubo_dynamics.stream import (AccelerationSource, joint_arrays, JointOrder, leg_torques,
                                   model_defaults, plan_arrays, Rejected, sample_motion, SPECS)
-import numpy as np
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
@@ -45,6 +44,7 @@ class DynamicsNode(Node):
         self._model = load_model()
         self._names = self._model.joint_names
         self._order = JointOrder(self._names)
+        self._read, self._write = JointStateReader(), JointStateWriter(self._names)
         self._rejected = collections.Counter()
         self._last_log = {}
         self._plan = self._plan_raw = None
@@ -59,8 +59,10 @@ class DynamicsNode(Node):
         # plan is recognised by its bytes, and its torques are not computed again.
         self.create_subscription(JointTrajectory, registry.TRAJECTORY, self._on_plan, PLAN_QOS,
                                  raw=True)
+        # Raw in, bytes out (hubo_common.cdr): rclpy's conversion of two 12-joint JointState
+        # messages per sample was most of this node's CPU at 1 kHz (docs/benchmarks.md).
         self.create_subscription(JointState, registry.JOINT_STATES, self._on_joint_state,
-                                 STREAM_QOS)
+                                 STREAM_QOS, raw=True)
 
     def _apply(self, changed=None):
         p = self._params.values
@@ -81,17 +83,18 @@ class DynamicsNode(Node):
             self._last_log[kind] = now
             self.get_logger().warning(f'skipped message: {kind} ({self._rejected[kind]} so far)')
 
-    def _on_joint_state(self, msg):
+    def _on_joint_state(self, raw):
         try:
-            q, qd = joint_arrays(self._order(msg.name), msg.position, msg.velocity)
-            qd_used, qdd = sample_motion(self._source, self._diff, self._plan,
-                                         duration_to_seconds(msg.header.stamp), q, qd)
+            msg = self._read(raw)
+        except ValueError:
+            return self._reject('malformed message')
+        try:
+            q, qd = joint_arrays(self._order(msg.names), msg.position, msg.velocity)
+            qd_used, qdd = sample_motion(self._source, self._diff, self._plan, msg.stamp, q, qd)
         except Rejected as exc:
             return self._reject(str(exc))
-        out = JointState(header=msg.header, name=list(self._names))
-        out.position, out.velocity = q.tolist(), np.asarray(qd_used, dtype=float).tolist()
-        out.effort = leg_torques(self._legs, self._gravity, q, qd_used, qdd).tolist()
-        self._torque_pub.publish(out)
+        tau = leg_torques(self._legs, self._gravity, q, qd_used, qdd)
+        self._torque_pub.publish(self._write(msg.header, q, qd_used, tau))
 
     def _on_plan(self, raw):
         """

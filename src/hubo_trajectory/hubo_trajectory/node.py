@@ -25,8 +25,9 @@ unreachable target, joint limits) answers success=false with the reason and chan
 Parameters: see hubo_trajectory.settings.SPECS (validated on every change, hubo_common.params).
 """
 
+from hubo_common.cdr import header, JointStateWriter, restamped
 from hubo_common.params import NodeParameters
-from hubo_common.ros import (joint_trajectory_bytes, PLAN_QOS, restamped, run_node, SERVICE_QOS,
+from hubo_common.ros import (joint_trajectory_bytes, PLAN_QOS, run_node, SERVICE_QOS,
                              stream_executor, STREAM_QOS)
 from hubo_common.timing import NS_PER_S, SampleGrid
 from hubo_description import registry
@@ -58,7 +59,9 @@ class TrajectoryNode(Node):
                             qos_profile=SERVICE_QOS)
         # The looped part of a looping motion, serialized once, republished restamped.
         self.player, self.body_raw = Player(len(self.model.joint_names)), None
-        self.msg = JointStateMsg(name=list(self.model.joint_names))
+        # Samples are published as bytes (hubo_common.cdr): at 1 kHz, a JointState message
+        # object filled and converted by rclpy per sample cost more than evaluating the plan.
+        self.write = JointStateWriter(self.model.joint_names)
         self.timer, self.grid, self.dropped = None, None, 0
         self._start_timer()
         self.initial = self.params.values['initial_motion']  # played at the first tick
@@ -132,10 +135,8 @@ class TrajectoryNode(Node):
                 # recomputing the plan's torques).
                 self.plan_pub.publish(restamped(self.body_raw, *divmod(pass_start, NS_PER_S)))
             state = self.player.state_at(stamp_ns)
-            self.msg.header.stamp.sec, self.msg.header.stamp.nanosec = divmod(stamp_ns, NS_PER_S)
-            self.msg.position = state.q.tolist()
-            self.msg.velocity = state.qd.tolist()
-            self.state_pub.publish(self.msg)
+            self.state_pub.publish(self.write(header(*divmod(stamp_ns, NS_PER_S)), state.q,
+                                              state.qd))
 
 
 def main(args=None, placeholder=None):

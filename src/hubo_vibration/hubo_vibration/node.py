@@ -9,6 +9,7 @@ The loop steps by the node clock (use_sim_time honoured): each timer tick runs e
 ``config/hubo_vibration.yaml`` and the model (plant).
 """
 
+from hubo_common.cdr import JointStateReader
 from hubo_common.params import NodeParameters
 from hubo_common.ros import run_node, SERVICE_QOS, stream_executor, STREAM_QOS
 from hubo_common.timing import NS_PER_S
@@ -47,8 +48,11 @@ class VibrationNode(Node):
                             steps, first_call)
         self.pubs = [(self.create_publisher(JointState, topic, STREAM_QOS), rows)
                      for topic, rows in OUTPUT_ROWS]
+        # Raw (hubo_common.cdr): at 1 kHz, rclpy's conversion of each 12-joint JointState to
+        # Python objects cost more than the loop itself; only names and positions are read.
+        self._read = JointStateReader()
         self.create_subscription(JointState, registry.JOINT_STATES, self._on_joint_states,
-                                 STREAM_QOS)
+                                 STREAM_QOS, raw=True)
         self.create_service(InjectDisturbance, registry.INJECT_DISTURBANCE,
                             self._on_inject, qos_profile=SERVICE_QOS)
 
@@ -59,10 +63,14 @@ class VibrationNode(Node):
         if 'swing_leg' in names:
             self.loop.set_swing_leg(p['swing_leg'])
 
-    def _on_joint_states(self, msg):
+    def _on_joint_states(self, raw):
         try:
-            self.loop.follow(list(msg.name), list(msg.position),
-                             self.get_clock().now().nanoseconds)
+            try:
+                msg = self._read(raw)
+            except ValueError:
+                self.loop.bad_messages += 1       # follow() counts the messages it refuses
+                raise
+            self.loop.follow(msg.names, msg.position, self.get_clock().now().nanoseconds)
         except ValueError as exc:
             self.get_logger().warn(f'skipping bad /joint_states ({self.loop.bad_messages}): '
                                    f'{exc}', throttle_duration_sec=5.0)
