@@ -119,9 +119,11 @@ def test_node_end_to_end(ros):
                 bad[0].name[4] = 'tail_wag'
                 bad[1].position = bad[1].position[:-1]
                 bad[2].velocity[7] = float('nan')
+                # Truncated bytes: the node reads raw messages itself (hubo_common.cdr).
+                bad.append(serialize_message(_joint_state(names, tb + 3e-4, q, qd))[:150])
                 for msg in bad:
                     js_pub.publish(msg)
-                bad_stamps += [tb, tb + 1e-4, tb + 2e-4]
+                bad_stamps += [tb, tb + 1e-4, tb + 2e-4, tb + 3e-4]
         for t in np.arange(duration + 0.01, duration + 0.05, 0.01):  # the held end pose
             js_pub.publish(_joint_state(names, base + t, plan_q[-1], np.zeros(12)))
             sent.append((base + t, plan_q[-1], np.zeros(12), np.zeros(12), True))
@@ -148,6 +150,7 @@ def test_node_end_to_end(ros):
         np.testing.assert_allclose(msg.position, q, atol=1e-12)
         np.testing.assert_allclose(msg.effort, rnea_robot(model, q, qd, acc)[0], atol=TORQUE_TOL)
     assert 'unknown joint names' in proc.output
+    assert 'skipped message: malformed message' in proc.output
     assert 'Traceback' not in proc.output and proc.returncode == 0, proc.output
 
 
