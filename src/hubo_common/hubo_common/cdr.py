@@ -18,8 +18,8 @@ elements. ``sensor_msgs/JointState`` is a Header (int32 sec, uint32 nanosec, str
 string[] name, float64[] position, velocity, effort.
 """
 
-from dataclasses import dataclass
 import struct
+from typing import NamedTuple
 
 import numpy as np
 
@@ -27,6 +27,10 @@ ENCAPSULATION_LE = bytes([0, 1, 0, 0])
 PAYLOAD = 4                    # buffer offset of payload offset 0
 # header.stamp (int32 sec, uint32 nanosec) of a message that starts with a Header.
 STAMP_BYTES = slice(4, 12)
+
+
+_UINT = {'<': struct.Struct('<I'), '>': struct.Struct('>I')}
+_STAMP_AND_SIZE = {'<': struct.Struct('<iII'), '>': struct.Struct('>iII')}
 
 
 def _order(raw):
@@ -89,8 +93,7 @@ def string_sequence_bytes(strings):
     return bytes(out)
 
 
-@dataclass(frozen=True)
-class JointStateFields:
+class JointStateFields(NamedTuple):
     """
     A serialized JointState read by :class:`JointStateReader`.
 
@@ -129,6 +132,7 @@ class JointStateReader:
         # (start, stop, bytes) of the name sequence's non-padding runs, payload offsets from
         # the sequence's start; the payload length of the whole sequence; the names.
         self._name_runs = ()
+        self._names_raw = None
         self._names_size = 0
         self._names = None
 
@@ -144,12 +148,15 @@ class JointStateReader:
     def _read(self, raw):
         order = _order(raw)
         uint = order + 'I'
-        sec, nanosec = struct.unpack_from(order + 'iI', raw, PAYLOAD)
-        header_end = skip_string(raw, 8)
+        sec, nanosec, frame_size = _STAMP_AND_SIZE[order].unpack_from(raw, PAYLOAD)
+        header_end = 12 + frame_size
         pos = header_end + (-header_end % 4)
         start = PAYLOAD + pos
-        if self._names is not None and all(raw[start + a:start + b] == run
-                                           for a, b, run in self._name_runs):
+        # The same bytes as last time (a writer that clears its padding, as JointStateWriter
+        # does), or the same bytes outside the padding.
+        if self._names is not None and (
+                raw[start:start + self._names_size] == self._names_raw
+                or all(raw[start + a:start + b] == run for a, b, run in self._name_runs)):
             names = self._names
             pos += self._names_size
         else:
@@ -174,17 +181,19 @@ class JointStateReader:
             self._names = tuple(names)
             self._name_runs = tuple((a, b, bytes(raw[start + a:start + b])) for a, b in runs)
             self._names_size = pos - (start - PAYLOAD)
+            self._names_raw = bytes(raw[start:start + self._names_size])
             names = self._names
         arrays = []
+        count_format, double, size = _UINT[order].unpack_from, order + 'f8', len(raw)
         for _ in range(3):
             pos += -pos % 4
-            (count,) = struct.unpack_from(uint, raw, PAYLOAD + pos)
+            (count,) = count_format(raw, PAYLOAD + pos)
             pos += 4
             if count:
                 pos += -pos % 8
-            if PAYLOAD + pos + 8 * count > len(raw):
+            if PAYLOAD + pos + 8 * count > size:
                 raise ValueError('malformed JointState: array past the end')
-            arrays.append(np.frombuffer(raw, order + 'f8', count, PAYLOAD + pos))
+            arrays.append(np.frombuffer(raw, double, count, PAYLOAD + pos))
             pos += 8 * count
         if order == '<':
             head = bytes(raw[PAYLOAD:PAYLOAD + header_end])
