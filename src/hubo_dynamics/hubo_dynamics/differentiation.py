@@ -20,6 +20,8 @@ A non-increasing stamp is ignored (the previous estimate is kept); a gap longer 
 ``max_gap`` [s] restarts the estimator.
 """
 
+import math
+
 import numpy as np
 
 
@@ -82,7 +84,7 @@ class FilteredDifferentiator:
         if self._a is None or self.time_constant == 0.0:
             self._a = raw
         else:
-            self._a = self._a + (1.0 - np.exp(-dt / self.time_constant)) * (raw - self._a)
+            self._a = self._a + (1.0 - math.exp(-dt / self.time_constant)) * (raw - self._a)
         return v, self._a, True
 
 

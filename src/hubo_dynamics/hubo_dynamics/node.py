@@ -26,7 +26,7 @@ from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.leg_dynamics import LegDynamics
 from hubo_dynamics.plan import Plan
 from hubo_dynamics.robot import rnea_robot
-from hubo_dynamics.stream import (AccelerationSource, joint_arrays, JointOrder, leg_torques,
+from hubo_dynamics.stream import (AccelerationSource, joint_arrays, JointOrder, LegTorques,
                                   model_defaults, plan_arrays, Rejected, sample_motion, SPECS)
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
@@ -69,6 +69,7 @@ class DynamicsNode(Node):
         self._gravity = float(p['gravity'])
         self._legs = {side: LegDynamics.from_leg(self._model.leg(side), p[f'link_masses_{side}'])
                       for side in registry.LEGS}
+        self._torques = LegTorques(self._legs, self._gravity)
         self._source = AccelerationSource(p['acceleration_source'])
         self._diff = FilteredDifferentiator(len(self._names), p['filter_time_constant'])
         self._tolerances = (p['plan_position_tolerance'], p['plan_velocity_tolerance'])
@@ -93,7 +94,7 @@ class DynamicsNode(Node):
             qd_used, qdd = sample_motion(self._source, self._diff, self._plan, msg.stamp, q, qd)
         except Rejected as exc:
             return self._reject(str(exc))
-        tau = leg_torques(self._legs, self._gravity, q, qd_used, qdd)
+        tau = self._torques(q, qd_used, qdd)
         self._torque_pub.publish(self._write(msg.header, q, qd_used, tau))
 
     def _on_plan(self, raw):

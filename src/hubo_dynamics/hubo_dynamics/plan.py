@@ -140,11 +140,13 @@ class Plan:
         seg = min(bisect.bisect_right(self._times_list, t) - 1, len(self._h) - 1)
         h = self._h_list[seg]
         s = (t - self._times_list[seg]) / h
-        s2, s3 = s * s, s * s * s
-        c = self._coef_t[seg]  # (6, n)
-        q = np.dot((1.0, s, s2, s3, s2 * s2, s3 * s2), c)
-        dq = np.dot((0.0, 1.0, 2.0 * s, 3.0 * s2, 4.0 * s3, 5.0 * s2 * s2), c) / h
-        ddq = np.dot((0.0, 0.0, 2.0, 6.0 * s, 12.0 * s2, 20.0 * s3), c) / (h * h)
+        s2, s3, s4 = s * s, s * s * s, s * s * s * s
+        d1, d2 = 1.0 / h, 1.0 / (h * h)
+        # Rows: the power basis of q and its first and second time derivatives; one product.
+        basis = np.array(((1.0, s, s2, s3, s4, s4 * s),
+                          (0.0, d1, 2.0 * s * d1, 3.0 * s2 * d1, 4.0 * s3 * d1, 5.0 * s4 * d1),
+                          (0.0, 0.0, 2.0 * d2, 6.0 * s * d2, 12.0 * s2 * d2, 20.0 * s3 * d2)))
+        q, dq, ddq = basis @ self._coef_t[seg]
         return q, dq, ddq
 
     def _refine(self, t, q, qd):
@@ -172,8 +174,8 @@ class Plan:
         return t, False, None
 
     def _close(self, pq, pqd, q, qd):
-        return bool(np.all(np.abs(pq - q) <= self.position_tolerance)
-                    and np.all(np.abs(pqd - qd) <= self.velocity_tolerance))
+        return bool(np.abs(pq - q).max() <= self.position_tolerance
+                    and np.abs(pqd - qd).max() <= self.velocity_tolerance)
 
     def _hold(self, t, qdd):
         """Zero acceleration at and after the last point of a plan that ends at rest (a hold)."""

@@ -4,18 +4,19 @@ The torque stream's per-message logic, without ROS: parameters, joint order, sam
 A /joint_states sample gives q [rad] and optionally qd [rad/s] of the 12 suite joints in any
 order (:class:`JointOrder` maps them to the suite order); its acceleration qdd [rad/s^2] comes from
 the plan it matches or from the filtered finite difference, per :class:`AccelerationSource`
-(:func:`sample_motion`); :func:`leg_torques` gives the torques. A message that cannot be used
+(:func:`sample_motion`); :class:`LegTorques` gives the torques. A message that cannot be used
 raises :class:`Rejected`, whose text is the kind of problem the node counts and logs.
 """
 
 import enum
+import math
 
 from hubo_common.params import DOUBLE, DOUBLE_ARRAY, ParamSpec, STRING
 from hubo_common.timing import duration_to_seconds
 from hubo_description import registry
 import numpy as np
 
-from .rnea import rnea_fast
+from .leg_dynamics import N_LINKS
 
 
 class AccelerationSource(enum.Enum):
@@ -102,7 +103,7 @@ def joint_arrays(order, position, velocity):
         raise Rejected('wrong array lengths')
     q = np.asarray(position, dtype=float)[order]
     qd = np.asarray(velocity, dtype=float)[order] if len(velocity) else None
-    if not np.all(np.isfinite(q)) or (qd is not None and not np.all(np.isfinite(qd))):
+    if not np.isfinite(q).all() or (qd is not None and not np.isfinite(qd).all()):
         raise Rejected('non-finite values')
     return q, qd
 
@@ -129,10 +130,31 @@ def sample_motion(source, differentiator, plan, stamp, q, qd):
     return qd_used, qdd
 
 
-def leg_torques(legs, gravity, q, qd, qdd):
-    """Joint torques [N m] (12,) of both legs: ``legs`` {side: LegDynamics}, gravity [m/s^2]."""
-    return np.concatenate([rnea_fast(legs[side], q[k:k + 6], qd[k:k + 6], qdd[k:k + 6], gravity)
-                           for side, k in zip(registry.LEGS, (0, 6))])
+class LegTorques:
+    """
+    Joint torques [N m] (12,) of both legs for one sample in suite order, on Python floats.
+
+    The per-message form of :func:`hubo_dynamics.rnea.rnea_fast` for both legs: one conversion
+    of each (12,) input to floats, both legs' generated kernels, one output array. ``legs``:
+    {side: LegDynamics}; ``gravity`` [m/s^2]; call with q [rad], qd [rad/s], qdd [rad/s^2]
+    (12,) in suite order.
+    """
+
+    def __init__(self, legs, gravity):
+        """Torques of ``legs`` ({side: LegDynamics}) under ``gravity`` [m/s^2]."""
+        self.gravity = float(gravity)
+        self._kernels = tuple(legs[side].kernel for side in registry.LEGS)
+        self._offsets = np.concatenate([legs[side].theta_offset[:N_LINKS]
+                                        for side in registry.LEGS])
+
+    def __call__(self, q, qd, qdd):
+        """Return the torques (12,) [N m] of the sample (q, qd, qdd)."""
+        theta = (self._offsets + q).tolist()
+        cos, sin = [math.cos(t) for t in theta], [math.sin(t) for t in theta]
+        qd, qdd = np.asarray(qd, dtype=float).tolist(), np.asarray(qdd, dtype=float).tolist()
+        g, (left, right) = self.gravity, self._kernels
+        return np.array((*left(*cos[:6], *sin[:6], *qd[:6], *qdd[:6], g),
+                         *right(*cos[6:], *sin[6:], *qd[6:], *qdd[6:], g)), dtype=float)
 
 
 def plan_arrays(points, order):

@@ -10,7 +10,7 @@ from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.leg_dynamics import LegDynamics
 from hubo_dynamics.plan import Plan
 from hubo_dynamics.robot import rnea_robot
-from hubo_dynamics.stream import (AccelerationSource, joint_arrays, JointOrder, leg_torques,
+from hubo_dynamics.stream import (AccelerationSource, joint_arrays, JointOrder, LegTorques,
                                   model_defaults, plan_arrays, Rejected, sample_motion, SPECS)
 import numpy as np
 import pytest
@@ -66,10 +66,12 @@ def test_acceleration_source():
 
 def test_leg_torques_equal_the_robot_torques():
     rng = np.random.default_rng(5)
-    q, qd, qdd = rng.uniform(-0.5, 0.5, (3, 12))
-    legs = {side: LegDynamics.from_leg(MODEL.leg(side)) for side in ('left', 'right')}
-    np.testing.assert_allclose(leg_torques(legs, MODEL.gravity, q, qd, qdd),
-                               rnea_robot(MODEL, q, qd, qdd)[0], atol=1e-9)
+    masses = {'left': rng.uniform(1.0, 9.0, 6), 'right': rng.uniform(1.0, 9.0, 6)}
+    legs = {side: LegDynamics.from_leg(MODEL.leg(side), masses[side]) for side in masses}
+    torques = LegTorques(legs, 7.5)
+    for q, qd, qdd in rng.uniform(-2.0, 2.0, (200, 3, 12)):
+        np.testing.assert_allclose(torques(q, qd, qdd),
+                                   rnea_robot(MODEL, q, qd, qdd, 7.5, legs)[0], atol=1e-9)
 
 
 def test_plan_arrays_in_suite_order():
