@@ -27,6 +27,7 @@ import signal
 import sys
 import time
 
+from hubo_common.ros import Spinner, stream_executor
 from hubo_description import registry
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, SetParametersResult
 import rclpy
@@ -178,22 +179,27 @@ def spin_and_drain(node, stop, executor=None, drain_s=0.3, drain_max_s=3.0):
     """
     Spin ``node`` until ``stop()`` is true, then take what is still queued in DDS.
 
-    The drain spins until no callback ran for ``drain_s`` [s] (at most ``drain_max_s`` [s]).
+    The executor is a stream node's (``stream_executor``: the EventsExecutor, spun in slices
+    that run many callbacks each; about 2,200 messages/s come in while the suite streams at
+    1 kHz). The drain spins until no callback ran for ``drain_s`` [s] (at most
+    ``drain_max_s`` [s]).
     """
-    executor = executor or rclpy.executors.SingleThreadedExecutor()
+    executor = executor or stream_executor()
     executor.add_node(node)
+    spinner = Spinner(node, executor)
     try:
         while not stop() and rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)
+            spinner.spin(0.1)
         t_end = time.monotonic() + drain_max_s
         idle_since = time.monotonic()
         before = sum(node.bag.counts.values())
         while rclpy.ok() and time.monotonic() < t_end and time.monotonic() - idle_since < drain_s:
-            executor.spin_once(timeout_sec=0.02)
+            spinner.spin(0.02)
             now_count = sum(node.bag.counts.values())
             if now_count != before:
                 before, idle_since = now_count, time.monotonic()
     finally:
+        spinner.close()
         executor.remove_node(node)
 
 

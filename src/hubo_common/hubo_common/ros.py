@@ -92,7 +92,7 @@ def joint_trajectory_bytes(msg):
     return raw[:4 + pos]
 
 
-class _Spinner:
+class Spinner:
     """
     Spin one executor in slices that a stop request ends at once (from the signal thread).
 
@@ -165,7 +165,7 @@ def spin_until_shutdown(node, executor=None):
     the handlers (:func:`run_node` does), or by :func:`hubo_common.shutdown.request`; the
     loop also ends when the context is shut down elsewhere. The loop checks between callbacks,
     so every callback runs on a valid context (no "publisher's context is invalid" at a stop);
-    the executor is woken at once by the stop request (:class:`_Spinner`). Slices have a finite
+    the executor is woken at once by the stop request (:class:`Spinner`). Slices have a finite
     timeout: a bare ``rclpy.spin`` was seen to hang in ``wait_set.wait`` on SIGTERM, and the
     EventsExecutor of this rclpy busy-loops without one.
     """
@@ -173,7 +173,7 @@ def spin_until_shutdown(node, executor=None):
     if executor is None:
         executor = rclpy.executors.SingleThreadedExecutor(context=context)
     executor.add_node(node)
-    spinner = _Spinner(node, executor)
+    spinner = Spinner(node, executor)
     shutdown.add_wake_hook(spinner.wake)
     try:
         while not shutdown.requested() and context.ok():
