@@ -85,8 +85,9 @@ def child_env(module, extra_env=None):
     run from the source tree starts the source version of the node, not a stale installed one.
     """
     env = dict(os.environ)
-    top = importlib.import_module(module.split('.')[0])
-    root = str(Path(top.__file__).resolve().parents[1])
+    top = Path(importlib.import_module(module.split('.')[0]).__file__).resolve()
+    # A package's directory holds its __init__.py; a top-level module is a file of its own.
+    root = str(top.parents[1] if top.name == '__init__.py' else top.parent)
     env['PYTHONPATH'] = os.pathsep.join(p for p in (root, env.get('PYTHONPATH', '')) if p)
     env['PYTHONUNBUFFERED'] = '1'
     env.update(extra_env or {})
@@ -94,14 +95,14 @@ def child_env(module, extra_env=None):
 
 
 @contextlib.contextmanager
-def node_process(module, ros_args=(), extra_env=None, stop_timeout=10.0):
+def node_process(module, ros_args=(), extra_env=None, stop_timeout=10.0, args=()):
     """
-    Run ``python -m module --ros-args ...`` for the duration of the ``with`` block.
+    Run ``python -m module ARGS --ros-args ...`` for the duration of the ``with`` block.
 
     Yields the Popen object (stdout and stderr merged, text). On exit sends SIGTERM, waits
     ``stop_timeout`` seconds, then SIGKILL. The output is available as ``proc.output`` afterwards.
     """
-    cmd = [sys.executable, '-m', module]
+    cmd = [sys.executable, '-m', module, *args]
     if ros_args:
         cmd += ['--ros-args', *ros_args]
     proc = subprocess.Popen(cmd, env=child_env(module, extra_env), stdout=subprocess.PIPE,
