@@ -123,6 +123,9 @@ class TrajectoryNode(Node):
             ok, message, _ = self.play(self.initial, False, 1.0)
             (self.get_logger().info if ok else self.get_logger().error)(message)
             self.initial = ''
+            # The first plan runs cold (first calls of the planning code: 0.1-0.3 s here); the
+            # grid starts after it, so that this start-up is not counted as dropped samples.
+            now_ns = self.get_clock().now().nanoseconds
         stamps, dropped = self.grid.due(now_ns)
         if dropped:
             self.dropped += dropped
