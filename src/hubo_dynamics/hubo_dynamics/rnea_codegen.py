@@ -12,6 +12,9 @@ function: no Python loops, no zero products, the same code for one sample on flo
 Frames and units are those of :mod:`hubo_dynamics.rnea`.
 """
 
+import collections
+import re
+
 import numpy as np
 
 
@@ -181,14 +184,71 @@ class _Sym:
         return self._emit(f'-{self.name}')
 
 
-def compile_kernel(sparse):
+_ATOM = re.compile(r'[\w.]+')            # a name or a non-negative constant
+_TEMP = re.compile(r'\bt\d+\b')
+_MAX_INLINE_TEXT = 400                   # characters: nesting far below the parser's limit
+
+
+def _inline_single_use(lines, returned):
+    """
+    Rewrite traced ``lines`` with each temporary used once written into its one use.
+
+    Every traced line is ``tN = a op b`` or ``tN = -a`` (names or constants). The same operations
+    on the same operands, in the same tree, with parentheses: results bit for bit the same. Of
+    ``-b`` written into a sum, the exact IEEE identities ``a + (-b) = a - b``,
+    ``a - (-b) = a + b`` and ``-(-b) = b`` drop the negation. A temporary in ``returned`` (the
+    torques) stays an assignment. Python runs such expressions faster than one statement per
+    operation (bench/dynamics: the kernel per leg).
+    """
+    uses = collections.Counter(_TEMP.findall(' '.join(line.split(' = ', 1)[1] for line in lines)))
+    uses.update({name: 2 for name in returned if _TEMP.fullmatch(name)})
+    pending = {}                         # temporary -> (text, the operand it negates or None)
+
+    def operand(token):
+        return pending.pop(token) if token in pending else (token, None)
+
+    def atom(text):
+        return text if _ATOM.fullmatch(text) else f'({text})'
+
+    out = []
+    for line in lines:
+        name, expr = line.strip().split(' = ', 1)
+        if ' ' not in expr and expr.startswith('-'):       # -a
+            text, negated = operand(expr[1:])
+            if negated is not None:
+                value = (negated, None)
+            elif _ATOM.fullmatch(text):
+                value = ('-' + text, text)
+            else:
+                value = (f'-({text})', None)
+        else:                                              # a op b
+            a, op, b = expr.split(' ')
+            (text_a, neg_a), (text_b, neg_b) = operand(a), operand(b)
+            if op == '+' and neg_b is not None:
+                value = (f'{atom(text_a)} - {neg_b}', None)
+            elif op == '+' and neg_a is not None:
+                value = (f'{atom(text_b)} - {neg_a}', None)
+            elif op == '-' and neg_b is not None:
+                value = (f'{atom(text_a)} + {neg_b}', None)
+            else:
+                value = (f'{atom(text_a)} {op} {atom(text_b)}', None)
+        if uses[name] == 1 and len(value[0]) < _MAX_INLINE_TEXT:
+            pending[name] = value
+        else:
+            out.append(f'    {name} = {value[0]}')
+    return out
+
+
+def compile_kernel(sparse, inline=True):
     """
     Straight-line Python function of :func:`_recursion` for the constants ``sparse``.
 
     Signature ``kernel(c1..c6, s1..s6, qd1..qd6, qdd1..qdd6, g) -> 6 torques``, with ``c``, ``s``
     the cosines and sines of theta_i; works on floats and on (N,) arrays alike. The trace removes
-    the Python loops and the zero products of the generic recursion (about 3x faster). The
-    generated text is the kernel's ``source`` attribute.
+    the Python loops and the zero products of the generic recursion (about 3x faster); single-use
+    temporaries are then written into their use (:func:`_inline_single_use`, 1.6x faster on
+    floats; ``inline=False``: one statement per operation). The generated text is the kernel's
+    ``source`` attribute.
     """
     n_links = len(sparse[1])
     lines = []
@@ -197,8 +257,10 @@ def compile_kernel(sparse):
     k = n_links
     tau = _recursion(sparse, syms[:k], syms[k:2 * k], syms[2 * k:3 * k], syms[3 * k:],
                      _Sym('g', lines))
-    source = '\n'.join([f'def kernel({", ".join(args)}, g):', *lines,
-                        f'    return ({", ".join(_Sym.ref(t) for t in tau)},)', ''])
+    returned = [_Sym.ref(t) for t in tau]
+    body = _inline_single_use(lines, returned) if inline else lines
+    source = '\n'.join([f'def kernel({", ".join(args)}, g):', *body,
+                        f'    return ({", ".join(returned)},)', ''])
     namespace = {}
     exec(compile(source, '<hubo_dynamics.rnea_codegen kernel>', 'exec'), namespace)  # noqa: S102
     kernel = namespace['kernel']

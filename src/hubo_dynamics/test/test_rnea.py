@@ -184,3 +184,19 @@ def test_generated_kernel_equals_the_generic_recursion(model, leg_name):
     traced = dyn.kernel(*np.cos(theta), *np.sin(theta), *QD.T, *QDD.T, 9.8)
     np.testing.assert_allclose(np.array(traced), np.array(generic), rtol=0, atol=1e-12)
     assert 'for ' not in dyn.kernel.source and dyn.kernel.source.startswith('def kernel(')
+
+
+@pytest.mark.parametrize('side', registry.LEGS)
+def test_inlined_kernel_is_bit_for_bit_the_traced_one(side):
+    # Writing single-use temporaries into their use keeps every operation and operand: the
+    # same floats, not merely close ones, on floats and on arrays.
+    leg = LegDynamics.from_leg(load_model().leg(side))
+    plain = rnea_codegen.compile_kernel(leg.sparse, inline=False)
+    assert leg.kernel.source.count('\n') < plain.source.count('\n') / 2
+    rng = np.random.default_rng(8)
+    theta, qd, qdd = rng.uniform(-3.0, 3.0, (3, 6, 500))
+    args = (*np.cos(theta), *np.sin(theta), *qd, *qdd, 9.81)
+    np.testing.assert_array_equal(np.array(leg.kernel(*args)), np.array(plain(*args)))
+    for k in range(50):
+        one = [float(a[k]) for a in args[:-1]] + [9.81]
+        assert leg.kernel(*one) == plain(*one)
