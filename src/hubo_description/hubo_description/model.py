@@ -50,6 +50,12 @@ class LegModel:
     link_radius: np.ndarray
     link_length: np.ndarray
     link_axis: tuple
+    prefix: str = ''
+
+    @property
+    def sole_frame(self):
+        """Return the name of the foot-tip frame (DH frame 7), REP 120's ``l_sole``/``r_sole``."""
+        return self.prefix + registry.SOLE_FRAME_SUFFIX
 
     @property
     def n_joints(self):
@@ -182,6 +188,7 @@ def _build_leg(raw, name):
         link_radius=np.array([float(link['radius']) for link in links]),
         link_length=np.array([float(link['length']) for link in links]),
         link_axis=tuple(link['axis'] for link in links),
+        prefix=leg_raw['prefix'],
     )
 
 

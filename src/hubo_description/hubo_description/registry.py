@@ -20,6 +20,7 @@ VIBRATION_OPEN_LOOP = '/hubo/vibration/open_loop'  # JointState, the plant witho
 BRINGUP_MOTION = '/hubo/bringup/motion'         # std_msgs/String, the motion being played
 RECORDER_STATUS = '/hubo/recorder/status'       # std_msgs/String, the bag recorder's progress
 CLOCK = '/clock'                                # rosgraph_msgs/Clock (use_sim_time)
+ROBOT_DESCRIPTION = '/robot_description'        # std_msgs/String, the URDF (transient local)
 
 # Services.
 COMPUTE_FK = '/hubo/compute_fk'                 # hubo_interfaces/srv/ComputeFK
@@ -54,6 +55,7 @@ def other_leg(leg):
 # (x left, y backward, z up), same origin midway between the hips.
 FRAME_BASE_LINK = 'base_link'
 FRAME_DH_BASE = 'dh_base'
+SOLE_FRAME_SUFFIX = 'sole'    # the foot-tip frame of a leg: its joint prefix + this (REP 120)
 
 # The motions of the trajectory library, in the order the main job plays them.
 MOTION_STAND = 'stand'

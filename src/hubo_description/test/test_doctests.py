@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ['frames', 'hermite', 'model', 'registry']
+MODULES = ['frames', 'hermite', 'model', 'registry', 'urdf']
 
 
 @pytest.mark.parametrize('name', MODULES)
