@@ -27,6 +27,8 @@ STREAM_QOS = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
 PLAN_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                       history=HistoryPolicy.KEEP_LAST,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+# The robot description (/robot_description, the URDF): latched as robot_state_publisher does.
+DESCRIPTION_QOS = PLAN_QOS
 
 # Services and their clients: rclpy's default queue of 10 requests (and 10 replies per client)
 # drops calls silently when more are waiting, which 8 concurrent clients of the kinematics node

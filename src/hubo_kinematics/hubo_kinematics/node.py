@@ -15,6 +15,9 @@ Services:
     distance are returned too. The path is a JointTrajectory with the leg's six joint names
     (paper: t = k T/N; robust: solver iterates spread over ``path_duration``, a pseudo-time).
 
+Topic: ``/robot_description`` (std_msgs/String, transient local): the URDF of the model
+(:mod:`hubo_description.urdf`), for robot_state_publisher and RViz.
+
 Parameters (:data:`hubo_kinematics.answers.SPECS`, validated; ranges in the descriptors):
 ``ik_tolerance`` [m], ``ik_timeout`` [s], ``ik_max_iterations``, ``paper_steps``,
 ``path_duration`` [s], ``rng_seed`` (each request uses a fresh generator with this seed, so equal
@@ -33,12 +36,14 @@ same answers replayed by a server that computes nothing).
 """
 
 from hubo_common.params import NodeParameters
-from hubo_common.ros import run_node, SERVICE_QOS
+from hubo_common.ros import DESCRIPTION_QOS, run_node, SERVICE_QOS
 from hubo_description import registry
 from hubo_description.model import load_model
+from hubo_description.urdf import robot_urdf
 from hubo_interfaces.srv import ComputeFK, SolveIK
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from std_msgs.msg import String
 
 from .answers import fk_answer, frame_transforms, ik_answer, SPECS
 
@@ -57,7 +62,12 @@ class KinematicsNode(Node):
                             qos_profile=SERVICE_QOS)
         self.create_service(SolveIK, registry.SOLVE_IK, self._guarded(self._solve_ik),
                             qos_profile=SERVICE_QOS)
-        self.get_logger().info('serving /hubo/compute_fk and /hubo/solve_ik')
+        # The URDF of the same model, latched, as robot_state_publisher publishes it.
+        self._description = self.create_publisher(String, registry.ROBOT_DESCRIPTION,
+                                                  DESCRIPTION_QOS)
+        self._description.publish(String(data=robot_urdf(self.model)))
+        self.get_logger().info('serving /hubo/compute_fk and /hubo/solve_ik; '
+                               'publishing /robot_description')
 
     def _guarded(self, callback):
         """Wrap a service callback: an unexpected error answers success=false, never kills."""

@@ -6,9 +6,11 @@ import sys
 import time
 
 from geometry_msgs.msg import PointStamped
-from hubo_common.testing import child_env, node_process
+from hubo_common.ros import DESCRIPTION_QOS
+from hubo_common.testing import child_env, node_process, wait_for
 from hubo_description import frames, registry
 from hubo_description.model import load_model
+from hubo_description.urdf import robot_urdf
 from hubo_interfaces.srv import ComputeFK, SolveIK
 from hubo_kinematics.ik import solve_ik
 from hubo_kinematics.kinematics import forward_kinematics, position_jacobian
@@ -18,6 +20,7 @@ from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import SetParameters
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from std_msgs.msg import String
 
 CALL_TIMEOUT = 20.0
 Q = [0.1, -0.2, -0.4, 0.9, -0.3, 0.1]
@@ -48,6 +51,7 @@ def ros():
                 assert future.done(), f'{name} did not answer'
                 assert proc.poll() is None, 'node died'
                 return future.result()
+            call.node, call.executor = node, executor
             yield call
         finally:
             executor.remove_node(node)
@@ -187,3 +191,17 @@ def test_cli_against_the_node(ros):
     out = subprocess.run(cmd + ['fk', 'middle', '0', '0', '0', '0', '0', '0'], env=env,
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 1 and 'unknown leg' in out.stdout
+
+
+def test_robot_description_is_latched_for_a_late_subscriber(ros):
+    # Subscribed long after the node published it: transient local, as robot_state_publisher.
+    received = []
+    sub = ros.node.create_subscription(String, registry.ROBOT_DESCRIPTION, received.append,
+                                       DESCRIPTION_QOS)
+    try:
+        assert wait_for(lambda: received, 20.0,
+                        spin=lambda: ros.executor.spin_once(timeout_sec=0.05)), \
+            'no /robot_description'
+    finally:
+        ros.node.destroy_subscription(sub)
+    assert received[0].data == robot_urdf()
