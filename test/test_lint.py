@@ -25,3 +25,16 @@ def test_flake8_of_tests_and_benchmarks(monkeypatch):
     assert any(f.endswith('run_all') for f in files)
     rc, errors = main_with_errors(argv=files)
     assert rc == 0, f'Found {len(errors)} code style errors / warnings:\n' + '\n'.join(errors)
+
+
+MAX_NODE_LINES = 150
+
+
+def test_node_files_are_thin_shells():
+    # Issue 12's rule: a node file declares parameters, wires topics and services, calls its
+    # core; the math lives in the core. A file that grows past this has taken on a core's job.
+    nodes = sorted(ROOT.glob('src/*/hubo_*/node.py'))
+    assert len(nodes) >= 4
+    long = {str(p.relative_to(ROOT)): n for p in nodes
+            if (n := len(p.read_text().splitlines())) >= MAX_NODE_LINES}
+    assert not long, f'node files of {MAX_NODE_LINES} lines or more: {long}'

@@ -59,8 +59,7 @@ class DynamicsNode(Node):
         # plan is recognised by its bytes, and its torques are not computed again.
         self.create_subscription(JointTrajectory, registry.TRAJECTORY, self._on_plan, PLAN_QOS,
                                  raw=True)
-        # Raw in, bytes out (hubo_common.cdr): rclpy's conversion of two 12-joint JointState
-        # messages per sample was most of this node's CPU at 1 kHz (docs/benchmarks.md).
+        # Raw in, bytes out (hubo_common.cdr): rclpy's message objects cost most CPU at 1 kHz.
         self.create_subscription(JointState, registry.JOINT_STATES, self._on_joint_state,
                                  STREAM_QOS, raw=True)
 
@@ -101,12 +100,9 @@ class DynamicsNode(Node):
         """
         Take a plan (serialized JointTrajectory): match samples to it, publish its torques.
 
-        hubo_trajectory republishes the plan of a looping motion at each pass as the same bytes
-        with a new header stamp (CDR bytes 4..12). Such a plan restamps the last Plan, and its
-        torque plan, restamped the same way, is published again: microseconds instead of the
-        40-50 ms of converting, computing and serializing some 600 points, which delayed the
-        torque stream by as much at every pass. Any other plan (serialized anew, equal plans
-        can differ in their CDR padding bytes) is computed.
+        A looping motion's plan comes again at each pass as the same bytes but the stamp: it
+        restamps the last Plan and torque plan (microseconds, not the 40-50 ms of computing
+        some 600 points again, which delayed the torque stream). Other plans are computed.
         """
         sec, nanosec = header_stamp(raw)
         stamp = sec + nanosec * 1e-9

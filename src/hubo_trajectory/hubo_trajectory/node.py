@@ -59,8 +59,7 @@ class TrajectoryNode(Node):
                             qos_profile=SERVICE_QOS)
         # The looped part of a looping motion, serialized once, republished restamped.
         self.player, self.body_raw = Player(len(self.model.joint_names)), None
-        # Samples are published as bytes (hubo_common.cdr): at 1 kHz, a JointState message
-        # object filled and converted by rclpy per sample cost more than evaluating the plan.
+        # Samples go out as bytes (hubo_common.cdr): cheaper at 1 kHz than a message object.
         self.write = JointStateWriter(self.model.joint_names)
         self.timer, self.grid, self.dropped = None, None, 0
         self._start_timer()
@@ -123,9 +122,7 @@ class TrajectoryNode(Node):
             ok, message, _ = self.play(self.initial, False, 1.0)
             (self.get_logger().info if ok else self.get_logger().error)(message)
             self.initial = ''
-            # The first plan runs cold (first calls of the planning code: 0.1-0.3 s here); the
-            # grid starts after it, so that this start-up is not counted as dropped samples.
-            now_ns = self.get_clock().now().nanoseconds
+            now_ns = self.get_clock().now().nanoseconds   # after the cold first plan (0.1-0.3 s)
         stamps, dropped = self.grid.due(now_ns)
         if dropped:
             self.dropped += dropped
