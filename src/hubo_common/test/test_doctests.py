@@ -5,7 +5,7 @@ import importlib
 
 import pytest
 
-MODULES = ['dds', 'params', 'ros', 'shutdown', 'timing']
+MODULES = ['cdr', 'dds', 'params', 'ros', 'shutdown', 'timing']
 
 
 @pytest.mark.parametrize('name', MODULES)

@@ -79,7 +79,7 @@ def test_descriptors():
 
 
 def test_the_table_and_its_checks_import_no_ros():
-    code = ('import sys, hubo_common.params, hubo_common.timing; '
+    code = ('import sys, hubo_common.params, hubo_common.timing, hubo_common.cdr; '
             'sys.exit(any(m.split(".")[0] in ("rclpy", "rcl_interfaces") for m in sys.modules))')
     assert subprocess.run([sys.executable, '-c', code], timeout=60).returncode == 0
 
