@@ -17,6 +17,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.serialization import serialize_message
 from sensor_msgs.msg import JointState
 
 NOISE = 1e-6     # [rad] values this small count as zero (a decayed loop sits at ~1e-20)
@@ -131,6 +132,7 @@ def test_bad_requests_and_parameters_are_rejected(probe):
     res = probe.set_param('swing_leg', 'both')
     assert not res.successful
     probe.pub.publish(JointState(name=['l_hip_roll'], position=[0.1, 0.2]))   # bad: skipped
+    probe.pub.publish(serialize_message(JointState(name=['l_hip_roll']))[:14])  # truncated too
     assert probe.set_param('closed_loop_frequency', 40.0).successful
     assert probe.set_param('closed_loop_frequency', 30.0).successful
 
