@@ -34,6 +34,7 @@ NODE_TRAJECTORY = 'hubo_trajectory'
 NODE_DYNAMICS = 'hubo_dynamics'
 NODE_VIBRATION = 'hubo_vibration'
 NODE_RECORDER = 'hubo_recorder'
+NODE_DASHBOARD = 'hubo_dashboard'
 
 # Legs, in the order of every per-leg array and of JointState.name (left leg first).
 LEG_LEFT = 'left'

@@ -1,0 +1,28 @@
+"""
+The dashboard node's parameters, and the page's address they give (pure Python, no ROS).
+
+>>> page_url({'host': '127.0.0.1', 'port': 8080})
+'http://127.0.0.1:8080/'
+"""
+
+from hubo_common.params import defaults, DOUBLE, INTEGER, ParamSpec, STRING
+
+SPECS = (
+    ParamSpec('host', STRING, 'address to serve the page on (127.0.0.1: this machine only)',
+              default='127.0.0.1', read_only=True),
+    ParamSpec('port', INTEGER, 'TCP port of the page (0: any free port, printed)', 0, 65535,
+              default=8080, read_only=True),
+    ParamSpec('update_rate', DOUBLE, 'page updates per second [Hz]', 1.0, 60.0, default=25.0,
+              read_only=True),
+    ParamSpec('window', DOUBLE, 'seconds of torque and vibration history on the page [s]', 1.0,
+              60.0, default=5.0, read_only=True),
+    ParamSpec('call_timeout', DOUBLE, 'longest wait for a service answer [s]', 0.1, 60.0,
+              default=10.0, read_only=True),
+)
+"""The node's parameters, in declaration order."""
+
+
+def page_url(values=None):
+    """Return the page's address for parameter ``values`` (missing ones: the defaults)."""
+    values = {**defaults(SPECS), **(values or {})}
+    return f'http://{values["host"]}:{values["port"]}/'
