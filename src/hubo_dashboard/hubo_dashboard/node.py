@@ -1,0 +1,126 @@
+"""
+ROS 2 node ``hubo_dashboard``: the report's GUI (section E) as a live web page of the suite.
+
+Serves ``http://<host>:<port>/`` (default ``http://127.0.0.1:8080/``: loopback only) with
+:mod:`hubo_dashboard.web`. It talks to the suite only through its public interfaces:
+
+* calls ``/hubo/compute_fk``, ``/hubo/solve_ik``, ``/hubo/play_motion`` and
+  ``/hubo/vibration/inject_disturbance`` for the page's panels (:mod:`hubo_dashboard.calls`,
+  every input validated first);
+* subscribes ``/joint_states``, ``/hubo/joint_torques``, ``/hubo/vibration/state`` and
+  ``/open_loop`` (raw, best effort: a display never slows the streams; read with
+  ``hubo_common.cdr``), ``/robot_description`` (the 3D view's URDF) and
+  ``/hubo/bringup/motion``; the page gets their decimated windows (:mod:`hubo_dashboard.live`)
+  over server-sent events, ``update_rate`` times a second.
+
+Parameters: ``host``, ``port``, ``update_rate`` [Hz], ``window`` [s], ``call_timeout`` [s]
+(:data:`hubo_dashboard.settings.SPECS`).
+"""
+
+from hubo_common.cdr import JointStateReader
+from hubo_common.params import NodeParameters
+from hubo_common.ros import DESCRIPTION_QOS, PLAN_QOS, run_node, SERVICE_QOS, stream_executor
+from hubo_description import registry
+from hubo_interfaces.srv import ComputeFK, InjectDisturbance, PlayMotion, SolveIK
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from .calls import SuiteCalls
+from .live import LiveState
+from .settings import SPECS
+from .web import DashboardServer
+
+# A display takes what it can: best effort never makes a reliable publisher wait or resend.
+DISPLAY_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
+STREAMS = {registry.JOINT_TORQUES: 'torques', registry.VIBRATION_STATE: 'vibration_state',
+           registry.VIBRATION_OPEN_LOOP: 'vibration_open_loop'}
+
+
+class DashboardNode(Node):
+    """Thin shell: topics into :class:`LiveState`, the page's calls into services."""
+
+    def __init__(self, **kwargs):
+        super().__init__(registry.NODE_DASHBOARD, **kwargs)
+        p = NodeParameters(self, SPECS).values
+        self.live, self._read, self._urdf = LiveState(p['window']), JointStateReader(), None
+        self.create_subscription(JointState, registry.JOINT_STATES, self._on_joint_states,
+                                 DISPLAY_QOS, raw=True)
+        for topic, stream in STREAMS.items():
+            self.create_subscription(JointState, topic, self._stream_callback(stream),
+                                     DISPLAY_QOS, raw=True)
+        self.create_subscription(String, registry.ROBOT_DESCRIPTION, self._on_description,
+                                 DESCRIPTION_QOS)
+        self.create_subscription(String, registry.BRINGUP_MOTION,
+                                 lambda msg: self.live.set_motion(msg.data), PLAN_QOS)
+        clients = {name: self.create_client(kind, service, qos_profile=SERVICE_QOS)
+                   for name, kind, service in (
+                       ('fk', ComputeFK, registry.COMPUTE_FK), ('ik', SolveIK, registry.SOLVE_IK),
+                       ('play', PlayMotion, registry.PLAY_MOTION),
+                       ('disturb', InjectDisturbance, registry.INJECT_DISTURBANCE))}
+        self.calls = SuiteCalls(clients, p['call_timeout'])
+        self.server = DashboardServer(p['host'], p['port'], self, 1.0 / p['update_rate']).start()
+        self.get_logger().info(f'dashboard at {self.server.url}')
+
+    def _read_or_none(self, raw):
+        try:
+            return self._read(raw)
+        except ValueError:
+            return None                    # a display skips what it cannot read
+
+    def _on_joint_states(self, raw):
+        msg = self._read_or_none(raw)
+        if msg is not None:
+            self.live.joint_state(msg.stamp, msg.names, msg.position)
+
+    def _stream_callback(self, stream):
+        def callback(raw):
+            msg = self._read_or_none(raw)
+            if msg is not None:
+                values = msg.effort if stream == 'torques' else msg.position
+                self.live.sample(stream, msg.stamp, msg.names, values)
+        return callback
+
+    def _on_description(self, msg):
+        self._urdf = msg.data
+
+    # The web server's backend (its threads): the live data, the URDF, the page's calls.
+    def update(self, since):
+        """Return what is new for one tab (:meth:`LiveState.update`)."""
+        return self.live.update(since)
+
+    def urdf(self):
+        """Return the last /robot_description, or None."""
+        return self._urdf
+
+    def fk(self, payload):
+        """FK panel call."""
+        return self.calls.fk(payload)
+
+    def ik(self, payload):
+        """IK panel call."""
+        return self.calls.ik(payload)
+
+    def play(self, payload):
+        """Motion button call."""
+        return self.calls.play(payload)
+
+    def disturb(self, payload):
+        """Disturbance button call."""
+        return self.calls.disturb(payload)
+
+    def destroy_node(self):
+        """Stop the web server (its event streams end: the tabs reconnect later), then the node."""
+        self.server.stop()
+        return super().destroy_node()
+
+
+def main(args=None, placeholder=None):
+    """Console script ``dashboard_node`` (``placeholder``: as ``hubo_common.ros.run_node``'s)."""
+    run_node(DashboardNode, args=args, executor_factory=stream_executor,
+             placeholder=placeholder)
+
+
+if __name__ == '__main__':
+    main()
