@@ -77,7 +77,8 @@ def test_every_suite_import_resolves(rel):
 SLOW_BATCH_MODULES = ('scipy.signal', 'scipy.interpolate', 'scipy.special', 'scipy.optimize',
                       'matplotlib', 'pinocchio', 'rosbags')
 NODE_MODULES = ('hubo_kinematics.node', 'hubo_trajectory.node', 'hubo_dynamics.node',
-                'hubo_vibration.node', 'hubo_bringup.standby', 'hubo_bringup.main')
+                'hubo_vibration.node', 'hubo_dashboard.node', 'hubo_bringup.standby',
+                'hubo_bringup.main')
 
 
 def modules_loaded_by(module):

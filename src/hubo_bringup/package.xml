@@ -15,6 +15,7 @@
   <exec_depend>hubo_trajectory</exec_depend>
   <exec_depend>hubo_dynamics</exec_depend>
   <exec_depend>hubo_vibration</exec_depend>
+  <exec_depend>hubo_dashboard</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>

@@ -29,8 +29,8 @@ from hubo_common import dds
 from hubo_description import registry
 
 from .schedule import Playlist
-from .suite import (child_environment, default_params_file, module_available, node_command, NODES,
-                    parse_motions, RECORDER, select_nodes, SINGLE_PROCESS)
+from .suite import (child_environment, DASHBOARD, default_params_file, module_available,
+                    node_command, NODES, parse_motions, RECORDER, select_nodes, SINGLE_PROCESS)
 from .supervisor import ProcessSpec, RestartPolicy, Supervisor
 
 READY_TIMEOUT_S = 60.0
@@ -66,6 +66,8 @@ def build_parser():
                         'that gets a new time-stamped bag')
     p.add_argument('--report', nargs='?', const='', default=None, metavar='OUT',
                    help='after a recorded run, write the report (default BAG/report)')
+    p.add_argument('--dashboard', action='store_true',
+                   help='also serve the web dashboard (hubo_dashboard; its URL is printed)')
     p.add_argument('--single-process', action='store_true',
                    help='run all nodes in one process on a MultiThreadedExecutor')
     p.add_argument('--max-restarts', type=int, default=5,
@@ -115,8 +117,8 @@ def module_overrides(items):
     return out
 
 
-def build_specs(keys, params_file, single_process, bag, modules=None):
-    """Process specs of the suite (nodes first, the recorder last)."""
+def build_specs(keys, params_file, single_process, bag, modules=None, dashboard=False):
+    """Process specs of the suite (nodes first, the recorder last; the dashboard if asked)."""
     modules = modules or {}
     specs = []
     if single_process:
@@ -129,6 +131,9 @@ def build_specs(keys, params_file, single_process, bag, modules=None):
             module = modules.get(key, info.module)
             specs.append(ProcessSpec(info.name, node_command(module, info.name, params_file),
                                      warm=True))
+    if dashboard:
+        specs.append(ProcessSpec(DASHBOARD.name, node_command(DASHBOARD.module, DASHBOARD.name,
+                                                              params_file)))
     if bag is not None:
         specs.append(ProcessSpec(RECORDER.name, node_command(
             RECORDER.module, RECORDER.name, params_file, ['-p', f'bag_path:={bag}']), stage=1))
@@ -194,7 +199,7 @@ def resolve_suite(args):
 def make_supervisor(args, suite, restarted):
     """Build the suite's Supervisor (stopped by SIGINT/SIGTERM); restarts go to ``restarted``."""
     specs = build_specs(suite.keys, suite.params_file, args.single_process, suite.bag,
-                        suite.modules)
+                        suite.modules, args.dashboard)
     # Preloading imports a module, i.e. runs its top level: only the suite's own node modules.
     standby = None if args.no_standby or args.standbys <= 0 else standby_spec(
         specs, [suite.modules[k] for k in suite.keys if suite.modules[k] == NODES[k].module],
@@ -327,6 +332,15 @@ def run(args):
     return code
 
 
+def dashboard_url(params_file):
+    """Return the dashboard's address for the parameters of ``params_file``."""
+    from hubo_dashboard.settings import page_url
+    import yaml
+    with open(params_file, encoding='utf-8') as stream:
+        raw = yaml.safe_load(stream) or {}
+    return page_url(raw.get(registry.NODE_DASHBOARD, {}).get('ros__parameters', {}))
+
+
 def status_line(sup, took, bag, params_file, playlist, args):
     """Compose the one readable line printed when the suite is up."""
     domain = os.environ.get('ROS_DOMAIN_ID', '0')
@@ -335,6 +349,8 @@ def status_line(sup, took, bag, params_file, playlist, args):
              playlist.describe() if playlist else 'no motion',
              f'recording to {bag}' if bag else 'not recording',
              f'params {params_file}']
+    if args.dashboard:
+        parts.append(f'dashboard {dashboard_url(params_file)}')
     return ' | '.join(parts)
 
 

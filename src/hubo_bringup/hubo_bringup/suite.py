@@ -44,6 +44,7 @@ NODES = {
                           (registry.VIBRATION_STATE, registry.VIBRATION_OPEN_LOOP)),
 }
 RECORDER = NodeInfo('recorder', registry.NODE_RECORDER, 'hubo_bringup.recorder', ())
+DASHBOARD = NodeInfo('dashboard', registry.NODE_DASHBOARD, 'hubo_dashboard.node', ())
 SINGLE_PROCESS = NodeInfo('suite', 'hubo_suite', 'hubo_bringup.single_process', ())
 
 

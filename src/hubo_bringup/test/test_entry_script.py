@@ -8,7 +8,8 @@ import sys
 import time
 
 from hubo_bringup.bag import bag_summary, flushed_log_times, read_messages
-from hubo_bringup.main import bag_path_for, build_parser, build_specs, main, standby_spec
+from hubo_bringup.main import (bag_path_for, build_parser, build_specs, dashboard_url, main,
+                               standby_spec)
 from hubo_bringup.single_process import node_factory
 from hubo_bringup.suite import NODES
 from hubo_bringup.testing import EntryScriptRun
@@ -166,6 +167,20 @@ def test_specs_command_lines(tmp_path):
                                '--expect', 'hubo_kinematics,hubo_recorder']
     assert standby.restart and not standby.essential
     assert standby_spec(single, [], []) is None
+
+
+def test_the_dashboard_is_started_on_request_and_its_address_read_from_the_params(tmp_path):
+    params = tmp_path / 'p.yaml'
+    params.write_text('hubo_dashboard:\n  ros__parameters:\n    port: 8123\n')
+    specs = build_specs(['kinematics'], params, False, None, dashboard=True)
+    assert [s.name for s in specs] == ['hubo_kinematics', 'hubo_dashboard']
+    assert specs[1].cmd[1:3] == ['-m', 'hubo_dashboard.node'] and not specs[1].warm
+    assert [s.name for s in build_specs(['kinematics'], params, False, None)] == \
+        ['hubo_kinematics']
+    assert dashboard_url(params) == 'http://127.0.0.1:8123/'
+    params.write_text('hubo_kinematics:\n  ros__parameters: {}\n')
+    assert dashboard_url(params) == 'http://127.0.0.1:8080/'
+    assert build_parser().parse_args(['--dashboard']).dashboard
 
 
 def test_bag_path_for_existing_dir_gets_a_new_bag(tmp_path):
