@@ -10,20 +10,18 @@ tick reads the clock and publishes every grid sample due by then (hubo_common.ti
 late tick catches up instead of skipping and the stream neither drifts nor loses samples
 (beyond 0.1 s of stall the oldest are dropped, with a throttled warning). With use_sim_time
 nothing is published before the first /clock message; the initial motion starts at the first
-tick with a running clock.
-
-Publishes the plan on ``/hubo/trajectory`` (trajectory_msgs/JointTrajectory, PLAN_QOS: reliable,
-transient local, depth 1): positions, velocities and accelerations per point on a ``plan_dt``
-grid plus every segment boundary and knot; ``header.stamp`` is the plan's start time, so a
-/joint_states sample of stamp t belongs to plan time ``t - header.stamp`` (compare with
-``time_from_start``). A looping motion republishes its looped part (without the blend-in) at
-the start of every further pass, stamped with that pass's start.
+tick with a running clock. Publishes the plan on ``/hubo/trajectory`` (JointTrajectory,
+PLAN_QOS): points on a ``plan_dt`` grid plus every knot, ``header.stamp`` = the start (a sample
+of stamp t is at plan time ``t - header.stamp``); a looping motion republishes its looped part
+at each further pass.
 
 Service ``/hubo/play_motion`` (hubo_interfaces/srv/PlayMotion) switches motion with a blend from
 the current state (hubo_trajectory.motions); a refused request (unknown motion, bad speed,
 unreachable target, joint limits) answers success=false with the reason and changes nothing.
 Parameters: see hubo_trajectory.settings.SPECS (validated on every change, hubo_common.params).
 """
+
+import threading
 
 from hubo_common.cdr import header, JointStateWriter, restamped
 from hubo_common.params import NodeParameters
@@ -40,6 +38,7 @@ from trajectory_msgs.msg import JointTrajectory
 from .exceptions import PlanError
 from .messages import plan_message
 from .motions import plan_motion
+from .plan import import_spline_support
 from .player import Player
 from .settings import default_settings, motion_settings, SPECS
 
@@ -64,6 +63,7 @@ class TrajectoryNode(Node):
         self.timer, self.grid, self.dropped = None, None, 0
         self._start_timer()
         self.initial = self.params.values['initial_motion']  # played at the first tick
+        threading.Thread(target=import_spline_support, daemon=True).start()  # for the kick
 
     def _start_timer(self):
         if self.timer is not None:

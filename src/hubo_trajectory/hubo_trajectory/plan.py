@@ -78,6 +78,16 @@ SPLINE_C2 = 'spline'
 SPLINE_PCHIP = 'pchip'
 
 
+def import_spline_support():
+    """
+    Import what a :class:`SplineSegment` needs (scipy.interpolate), and return.
+
+    A node calls it in a background thread once it runs: the first kick then plans in tens of
+    milliseconds instead of stalling the stream for the 1.5-3 s of the import.
+    """
+    import scipy.interpolate  # noqa: F401 - imported for its side effect (sys.modules)
+
+
 @dataclass(frozen=True)
 class SplineSegment:
     """
@@ -102,7 +112,8 @@ class SplineSegment:
         if times[0] != 0.0 or np.any(np.diff(times) <= 0.0):
             raise PlanError('spline sample times must start at 0 and increase strictly')
         # Imported here: scipy.interpolate takes 1.5 s to import, paid by every node start
-        # although only the Cartesian kick builds a spline.
+        # although only the Cartesian kick builds a spline (a node imports it in the background
+        # once it runs: import_spline_support).
         from scipy.interpolate import CubicHermiteSpline, CubicSpline, PchipInterpolator
         if self.method == SPLINE_C2:
             spline = CubicSpline(times, positions, axis=0, bc_type='clamped')
