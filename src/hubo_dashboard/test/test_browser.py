@@ -4,8 +4,8 @@ The page in a real browser: Debian's chromium, headless, driven by chromedriver 
 It connects and follows the streams; its own FK from the URDF puts the feet where the suite's
 DH FK puts them; a bad number box is refused by the server with the field's name; it
 reconnects by itself when the dashboard restarts. Needs ``apt install chromium
-chromium-driver``: scripts/test installs them in CI, where a missing browser fails this test
-instead of skipping it.
+chromium-driver`` (scripts/bootstrap installs them as root); without them this test is skipped,
+with the reason, except in CI, where it fails.
 """
 
 import math
@@ -127,8 +127,13 @@ def test_a_bad_box_is_refused_and_a_good_one_sends_radians(backend, browser):
         box.clear()
         box.send_keys('90')
         browser.find_element('id', 'fk-left').click()
-        assert text_of(browser, 'fk-message', lambda t: 'foot in base_link' in t)
+        assert text_of(browser, 'fk-message', lambda t: t == 'fk') == 'fk'
         assert backend.sent[0][0] == pytest.approx(math.pi / 2)
+        T = frames.transform_from_dh_base(forward_kinematics('left', backend.sent[0]),
+                                          registry.FRAME_BASE_LINK)
+        shown = [float(browser.find_element('id', f'fk-{axis}').get_attribute('value'))
+                 for axis in 'xyz']
+        np.testing.assert_allclose(shown, T[:3, 3], atol=1e-6)
     finally:
         server.stop()
 

@@ -45,9 +45,9 @@ for (const leg of ['left', 'right']) {
   button.onclick = async () => {
     const reply = await call('fk', {leg, frame: $('fk-frame').value,
       joints_deg: JOINTS.map((_, k) => raw(`fk-${leg}-${k}`))});
-    const pos = reply.position ? reply.position.map((v) => fmt(v)).join(', ') : '';
-    show('fk-message', reply.ok, reply.ok ? `${leg} foot in ${reply.frame}: (${pos}) m`
-                                          : reply.message);
+    const pos = reply.ok && reply.position ? reply.position : [NaN, NaN, NaN];
+    ['x', 'y', 'z'].forEach((axis, i) => { $(`fk-${axis}`).value = fmt(pos[i], 6); });
+    show('fk-message', reply.ok, reply.message);
   };
   box.appendChild(button);
 }

@@ -1,0 +1,168 @@
+"""
+The dashboard in a real browser against the real suite (Debian's chromium, selenium).
+
+``hubo-bringup --motion none --dashboard`` on its own domain; the browser types joints and
+checks the foot shown against FK, types an IK target and checks that the joints shown reach
+it, types an unreachable and a malformed target and checks the messages, clicks walk and checks
+that the joint boxes change and the torque figures get data, and kills the dashboard process:
+the supervisor restarts it and the page reconnects by itself. A screenshot of each state goes to
+``out/dashboard/``. Needs ``chromium`` and ``chromium-driver`` (apt; scripts/bootstrap installs
+them as root): skipped, with the reason, only outside CI.
+"""
+
+import math
+import os
+from pathlib import Path
+import shutil
+import socket
+import time
+
+from hubo_bringup.suite import default_params_file
+from hubo_bringup.testing import EntryScriptRun
+from hubo_description import frames, registry
+from hubo_description.model import load_model
+from hubo_kinematics.kinematics import forward_kinematics
+import numpy as np
+import pytest
+from suite_run import domain
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / 'out' / 'dashboard'
+DOMAIN_DASHBOARD = 37
+MODEL = load_model()
+WAIT_S = 30.0
+BROWSER = shutil.which('chromium') or shutil.which('chromium-browser')
+DRIVER = shutil.which('chromedriver')
+
+if (BROWSER is None or DRIVER is None) and os.environ.get('CI') != 'true':
+    pytest.skip('chromium and chromium-driver are not installed', allow_module_level=True)
+webdriver = pytest.importorskip('selenium.webdriver')
+Select = pytest.importorskip('selenium.webdriver.support.ui').Select
+
+
+@pytest.fixture(scope='module')
+def suite(tmp_path_factory):
+    with socket.socket() as sock:
+        sock.bind(('127.0.0.1', 0))
+        port = sock.getsockname()[1]
+    params = yaml.safe_load(Path(default_params_file()).read_text())
+    params[registry.NODE_DASHBOARD] = {'ros__parameters': {'port': port}}
+    path = tmp_path_factory.mktemp('dashboard') / 'params.yaml'
+    path.write_text(yaml.safe_dump(params))
+    run = EntryScriptRun('--motion', 'none', '--dashboard', '--params-file', str(path),
+                         '--domain-id', str(domain(DOMAIN_DASHBOARD)))
+    try:
+        assert run.wait_for('ready in', 120.0) is not None, run.text[-3000:]
+        url = f'http://127.0.0.1:{port}/'
+        assert f'dashboard {url}' in run.text
+        yield run, url
+        code, _ = run.interrupt()
+        assert code == 0, run.text[-3000:]
+    finally:
+        run.stop()
+    for bad in ('Traceback', 'FATAL', 'Exception in'):
+        assert bad not in run.text, run.text[-3000:]
+
+
+@pytest.fixture(scope='module')
+def browser():
+    assert BROWSER and DRIVER, 'chromium and chromium-driver are required in CI'
+    from selenium.webdriver.chrome.service import Service
+    options = webdriver.ChromeOptions()
+    for arg in ('--headless', '--no-sandbox', '--disable-gpu', '--window-size=1300,1500'):
+        options.add_argument(arg)
+    options.binary_location = BROWSER
+    driver = webdriver.Chrome(options=options, service=Service(DRIVER))
+    OUT.mkdir(parents=True, exist_ok=True)
+    yield driver
+    driver.quit()
+
+
+def until(what, predicate, timeout=WAIT_S):
+    """Poll ``what()`` until ``predicate`` holds of it; return the last value."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = what()
+        if predicate(value) or time.monotonic() > deadline:
+            return value
+        time.sleep(0.05)
+
+
+def type_into(driver, element_id, text):
+    box = driver.find_element('id', element_id)
+    box.clear()
+    box.send_keys(text)
+
+
+def value(driver, element_id):
+    return driver.find_element('id', element_id).get_attribute('value')
+
+
+def text(driver, element_id):
+    return driver.find_element('id', element_id).text
+
+
+def test_the_dashboard_drives_the_suite(suite, browser):
+    run, url = suite
+    browser.get(url)
+    assert until(lambda: text(browser, 'status'), lambda t: t == 'live') == 'live'
+
+    # FK: joints typed in degrees, the foot shown is the suite's FK.
+    q_deg = [4.0, -3.0, -25.0, 50.0, -25.0, 3.0]
+    for k, v in enumerate(q_deg):
+        type_into(browser, f'fk-left-{k}', str(v))
+    browser.find_element('id', 'fk-left').click()
+    until(lambda: text(browser, 'fk-message'), lambda t: 'foot at' in t)
+    shown = [float(value(browser, f'fk-{axis}')) for axis in 'xyz']
+    T = frames.transform_from_dh_base(forward_kinematics('left', np.radians(q_deg)),
+                                      registry.FRAME_BASE_LINK)
+    np.testing.assert_allclose(shown, T[:3, 3], atol=1e-6)
+    browser.save_screenshot(str(OUT / 'fk.png'))
+
+    # IK: the joints shown (degrees, 2 decimals) reach the target.
+    target = (0.1, -0.15, -1.1)
+    Select(browser.find_element('id', 'ik-leg')).select_by_visible_text('right')
+    for axis, v in zip('xyz', target):
+        type_into(browser, f'ik-{axis}', str(v))
+    browser.find_element('id', 'ik-solve').click()
+    until(lambda: text(browser, 'ik-message'), lambda t: t.startswith('robust'))
+    q = np.radians([float(value(browser, f'ik-q-{k}')) for k in range(6)])
+    T = frames.transform_from_dh_base(forward_kinematics('right', q), registry.FRAME_BASE_LINK)
+    assert np.linalg.norm(T[:3, 3] - target) < 1e-3
+    assert float(text(browser, 'ik-error')) < 1e-6
+    browser.save_screenshot(str(OUT / 'ik.png'))
+
+    # Refusals: the service's words for an unreachable target, the server's for a bad box.
+    type_into(browser, 'ik-z', '-3.0')
+    browser.find_element('id', 'ik-solve').click()
+    message = until(lambda: browser.find_element('id', 'ik-message'),
+                    lambda e: 'error' in e.get_attribute('class') and e.text)
+    assert 'error' in message.get_attribute('class') and message.text
+    browser.save_screenshot(str(OUT / 'ik_unreachable.png'))
+    type_into(browser, 'ik-x', '0.1m')
+    browser.find_element('id', 'ik-solve').click()
+    assert until(lambda: text(browser, 'ik-message'),
+                 lambda t: "x: '0.1m' is not a number" in t) == "x: '0.1m' is not a number"
+    browser.save_screenshot(str(OUT / 'ik_malformed.png'))
+
+    # Walk: the joint boxes change, the torque figures get data.
+    browser.find_element('css selector', 'button.play[data-motion="walk"]').click()
+    assert until(lambda: text(browser, 'play-message'), lambda t: 'playing walk' in t)
+    knee = 'live-l_knee_pitch'
+    first = until(lambda: text(browser, knee), bool)
+    assert until(lambda: text(browser, knee), lambda t: t != first) != first
+    assert until(lambda: browser.execute_script('return history.torques.length'),
+                 lambda n: n > 20) > 20
+    time.sleep(2.0)                                  # a few seconds of the figures
+    browser.save_screenshot(str(OUT / 'walk.png'))
+
+    # The dashboard process dies: the supervisor restarts it, the page reconnects by itself.
+    dashboard = run.child(registry.NODE_DASHBOARD)
+    assert dashboard is not None
+    dashboard.kill()
+    assert until(lambda: text(browser, 'status'), lambda t: t != 'live') == 'reconnecting...'
+    assert until(lambda: text(browser, 'status'), lambda t: t == 'live', 60.0) == 'live'
+    assert run.child(registry.NODE_DASHBOARD, not_pid=dashboard.pid) is not None
+    browser.save_screenshot(str(OUT / 'reconnected.png'))
+    assert math.isfinite(float(until(lambda: text(browser, knee), bool)))
