@@ -11,19 +11,19 @@ them as root): skipped, with the reason, only outside CI.
 """
 
 import math
-import os
 from pathlib import Path
-import shutil
 import socket
 import time
 
 from hubo_bringup.suite import default_params_file
 from hubo_bringup.testing import EntryScriptRun
+from hubo_dashboard.testing import browser_missing, chromium, must_skip_browser_tests
 from hubo_description import frames, registry
 from hubo_description.model import load_model
 from hubo_kinematics.kinematics import forward_kinematics
 import numpy as np
 import pytest
+from selenium.webdriver.support.ui import Select
 from suite_run import domain
 import yaml
 
@@ -32,13 +32,9 @@ OUT = ROOT / 'out' / 'dashboard'
 DOMAIN_DASHBOARD = 37
 MODEL = load_model()
 WAIT_S = 30.0
-BROWSER = shutil.which('chromium') or shutil.which('chromium-browser')
-DRIVER = shutil.which('chromedriver')
 
-if (BROWSER is None or DRIVER is None) and os.environ.get('CI') != 'true':
-    pytest.skip('chromium and chromium-driver are not installed', allow_module_level=True)
-webdriver = pytest.importorskip('selenium.webdriver')
-Select = pytest.importorskip('selenium.webdriver.support.ui').Select
+if must_skip_browser_tests():
+    pytest.skip(browser_missing(), allow_module_level=True)
 
 
 @pytest.fixture(scope='module')
@@ -67,16 +63,9 @@ def suite(tmp_path_factory):
 
 @pytest.fixture(scope='module')
 def browser():
-    assert BROWSER and DRIVER, 'chromium and chromium-driver are required in CI'
-    from selenium.webdriver.chrome.service import Service
-    options = webdriver.ChromeOptions()
-    for arg in ('--headless', '--no-sandbox', '--disable-gpu', '--window-size=1300,1500'):
-        options.add_argument(arg)
-    options.binary_location = BROWSER
-    driver = webdriver.Chrome(options=options, service=Service(DRIVER))
     OUT.mkdir(parents=True, exist_ok=True)
-    yield driver
-    driver.quit()
+    with chromium(1300, 1500) as driver:
+        yield driver
 
 
 def until(what, predicate, timeout=WAIT_S):

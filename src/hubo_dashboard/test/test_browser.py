@@ -9,13 +9,12 @@ with the reason, except in CI, where it fails.
 """
 
 import math
-import os
-import shutil
 import threading
 import time
 
 from hubo_dashboard.inputs import fk_request
 from hubo_dashboard.live import LiveState
+from hubo_dashboard.testing import browser_missing, chromium, must_skip_browser_tests
 from hubo_dashboard.web import DashboardServer
 from hubo_description import frames, registry
 from hubo_description.model import load_model
@@ -25,14 +24,11 @@ import numpy as np
 import pytest
 
 MODEL = load_model()
-BROWSER = shutil.which('chromium') or shutil.which('chromium-browser')
-DRIVER = shutil.which('chromedriver')
 Q = np.array([0.1, -0.05, -0.4, 0.8, -0.35, 0.05, -0.1, 0.05, 0.3, 0.6, -0.2, -0.05])
 WAIT_S = 20.0
 
-if (BROWSER is None or DRIVER is None) and os.environ.get('CI') != 'true':
-    pytest.skip('chromium and chromium-driver are not installed', allow_module_level=True)
-webdriver = pytest.importorskip('selenium.webdriver')
+if must_skip_browser_tests():
+    pytest.skip(browser_missing(), allow_module_level=True)
 
 
 class Backend:
@@ -74,15 +70,8 @@ def backend():
 
 @pytest.fixture
 def browser():
-    assert BROWSER and DRIVER, 'chromium and chromium-driver are required in CI'
-    from selenium.webdriver.chrome.service import Service
-    options = webdriver.ChromeOptions()
-    for arg in ('--headless', '--no-sandbox', '--disable-gpu', '--window-size=1400,1100'):
-        options.add_argument(arg)
-    options.binary_location = BROWSER
-    driver = webdriver.Chrome(options=options, service=Service(DRIVER))
-    yield driver
-    driver.quit()
+    with chromium() as driver:
+        yield driver
 
 
 def text_of(driver, element_id, predicate=bool):

@@ -8,6 +8,7 @@ import urllib.request
 
 from hubo_common.ros import STREAM_QOS
 from hubo_common.testing import client_node, node_process, wait_for
+from hubo_dashboard.testing import post_json
 from hubo_description import frames, registry
 from hubo_description.model import load_model
 from hubo_description.urdf import robot_urdf
@@ -23,16 +24,6 @@ def free_port():
     with socket.socket() as sock:
         sock.bind(('127.0.0.1', 0))
         return sock.getsockname()[1]
-
-
-def post(url, body):
-    request = urllib.request.Request(url, data=json.dumps(body).encode(), method='POST',
-                                     headers={'Content-Type': 'application/json'})
-    try:
-        with urllib.request.urlopen(request, timeout=30) as reply:
-            return reply.status, json.loads(reply.read())
-    except urllib.error.HTTPError as exc:
-        return exc.code, json.loads(exc.read())
 
 
 def page_up(url):
@@ -64,8 +55,8 @@ def test_the_page_shows_the_suites_urdf(dashboard):
 
 def test_fk_panel_calls_compute_fk(dashboard):
     q_deg = [5.0, -3.0, -20.0, 40.0, -20.0, 2.0]
-    status, body = post(dashboard + 'api/fk', {'leg': 'left', 'joints_deg': q_deg,
-                                               'frame': 'base_link'})
+    status, body = post_json(dashboard + 'api/fk', {'leg': 'left', 'joints_deg': q_deg,
+                                                    'frame': 'base_link'})
     assert status == 200 and body['ok'], body
     T = frames.transform_from_dh_base(forward_kinematics('left', np.radians(q_deg)),
                                       registry.FRAME_BASE_LINK)
@@ -74,22 +65,22 @@ def test_fk_panel_calls_compute_fk(dashboard):
 
 
 def test_ik_panel_calls_solve_ik_and_refusals_read_as_the_service_words_them(dashboard):
-    status, body = post(dashboard + 'api/ik', {'leg': 'right', 'x': '0.1', 'y': '-0.15',
-                                               'z': '-1.1', 'frame': 'base_link'})
+    status, body = post_json(dashboard + 'api/ik', {'leg': 'right', 'x': '0.1', 'y': '-0.15',
+                                                    'z': '-1.1', 'frame': 'base_link'})
     assert status == 200 and body['ok'] and body['position_error'] < 1e-3, body
     assert len(body['joints_deg']) == 6
-    status, body = post(dashboard + 'api/ik', {'leg': 'right', 'x': 0, 'y': 0, 'z': -4.0})
+    status, body = post_json(dashboard + 'api/ik', {'leg': 'right', 'x': 0, 'y': 0, 'z': -4.0})
     assert status == 200 and not body['ok'] and body['message']     # out of reach: the node's
 
 
 def test_bad_input_is_refused_on_the_server(dashboard):
     request = {'leg': 'left', 'joints_deg': [0, 0, 'NaN', 0, 0, 0]}
-    status, body = post(dashboard + 'api/fk', request)
+    status, body = post_json(dashboard + 'api/fk', request)
     assert status == 400 and 'joint 3' in body['error']
 
 
 def test_a_missing_service_is_a_clear_answer(dashboard):
-    status, body = post(dashboard + 'api/play', {'motion': 'walk', 'loop': True, 'speed': 1})
+    status, body = post_json(dashboard + 'api/play', {'motion': 'walk', 'loop': True, 'speed': 1})
     assert status == 200 and not body['ok']
     assert '/hubo/play_motion is not available' in body['message']
 

@@ -8,6 +8,7 @@ import urllib.request
 
 from hubo_dashboard.inputs import fk_request
 from hubo_dashboard.live import LiveState
+from hubo_dashboard.testing import post_json
 from hubo_dashboard.web import DashboardServer
 import pytest
 
@@ -46,17 +47,6 @@ def get(url):
         return reply.status, reply.headers.get('Content-Type'), reply.read().decode()
 
 
-def post(url, body):
-    data = body if isinstance(body, bytes) else json.dumps(body).encode()
-    request = urllib.request.Request(url, data=data, method='POST',
-                                     headers={'Content-Type': 'application/json'})
-    try:
-        with urllib.request.urlopen(request, timeout=5) as reply:
-            return reply.status, json.loads(reply.read())
-    except urllib.error.HTTPError as exc:
-        return exc.code, json.loads(exc.read())
-
-
 def test_the_page_and_its_files_are_served_locally(server):
     srv, _ = server
     assert srv.url.startswith('http://127.0.0.1:')
@@ -75,15 +65,15 @@ def test_the_page_and_its_files_are_served_locally(server):
 def test_calls_answer_and_bad_input_is_refused_before_sending(server):
     srv, backend = server
     base = srv.url + 'api/'
-    status, body = post(base + 'fk', {'leg': 'left', 'joints_deg': [0, 0, 0, 30, -30, 0]})
+    status, body = post_json(base + 'fk', {'leg': 'left', 'joints_deg': [0, 0, 0, 30, -30, 0]})
     assert status == 200 and body['ok'] and len(backend.sent) == 1
-    status, body = post(base + 'fk', {'leg': 'left', 'joints_deg': [0, 0, 'x', 0, 0, 0]})
+    status, body = post_json(base + 'fk', {'leg': 'left', 'joints_deg': [0, 0, 'x', 0, 0, 0]})
     assert status == 400 and body['error'] == "joint 3: 'x' is not a number"
     assert len(backend.sent) == 1                  # nothing sent
-    assert post(base + 'fk', b'{not json')[0] == 400
-    status, body = post(base + 'ik', {'leg': 'left'})
+    assert post_json(base + 'fk', b'{not json')[0] == 400
+    status, body = post_json(base + 'ik', {'leg': 'left'})
     assert status == 500 and 'solver exploded' in body['error']
-    assert post(base + 'nothing', {})[0] == 404
+    assert post_json(base + 'nothing', {})[0] == 404
 
 
 def test_the_urdf_route_waits_for_the_description(server):
