@@ -61,18 +61,27 @@ def restamped(raw, sec, nanosec):
             + raw[STAMP_BYTES.stop:])
 
 
+def uint_at(raw, pos):
+    """
+    Return ``(value, offset after it)`` of the uint32 at payload offset ``pos`` (aligned to 4).
+
+    >>> uint_at(bytes([0, 1, 0, 0]) + bytes(4) + struct.pack('<I', 7), 1)
+    (7, 8)
+    """
+    pos += -pos % 4
+    (value,) = _UINT[_order(raw)].unpack_from(raw, PAYLOAD + pos)
+    return value, pos + 4
+
+
 def skip_string(raw, pos):
     """Payload offset after the CDR string at payload offset ``pos`` of ``raw``."""
-    pos += -pos % 4
-    (length,) = struct.unpack_from(_order(raw) + 'I', raw, PAYLOAD + pos)
-    return pos + 4 + length
+    length, pos = uint_at(raw, pos)
+    return pos + length
 
 
 def skip_doubles(raw, pos):
     """Payload offset after the CDR sequence<float64> at payload offset ``pos`` of ``raw``."""
-    pos += -pos % 4
-    (count,) = struct.unpack_from(_order(raw) + 'I', raw, PAYLOAD + pos)
-    pos += 4
+    count, pos = uint_at(raw, pos)
     if count:
         pos += -pos % 8
     return pos + 8 * count
@@ -147,7 +156,7 @@ class JointStateReader:
 
     def _read(self, raw):
         order = _order(raw)
-        uint = order + 'I'
+        uint = _UINT[order].unpack_from
         sec, nanosec, frame_size = _STAMP_AND_SIZE[order].unpack_from(raw, PAYLOAD)
         header_end = 12 + frame_size
         pos = header_end + (-header_end % 4)
@@ -160,13 +169,13 @@ class JointStateReader:
             names = self._names
             pos += self._names_size
         else:
-            (count,) = struct.unpack_from(uint, raw, start)
+            (count,) = uint(raw, start)
             runs = [[0, 4]]
             pos += 4
             names = []
             for _ in range(count):
                 pos += -pos % 4
-                (length,) = struct.unpack_from(uint, raw, PAYLOAD + pos)
+                (length,) = uint(raw, PAYLOAD + pos)
                 text = raw[PAYLOAD + pos + 4:PAYLOAD + pos + 3 + length]
                 if length < 1 or len(text) != length - 1 or (
                         raw[PAYLOAD + pos + 3 + length:PAYLOAD + pos + 4 + length] != b'\0'):
@@ -184,10 +193,10 @@ class JointStateReader:
             self._names_raw = bytes(raw[start:start + self._names_size])
             names = self._names
         arrays = []
-        count_format, double, size = _UINT[order].unpack_from, order + 'f8', len(raw)
+        double, size = order + 'f8', len(raw)
         for _ in range(3):
             pos += -pos % 4
-            (count,) = count_format(raw, PAYLOAD + pos)
+            (count,) = uint(raw, PAYLOAD + pos)
             pos += 4
             if count:
                 pos += -pos % 8

@@ -5,7 +5,6 @@ This is shell code (it imports rclpy); the math lives in the pure-numpy cores.
 """
 
 import os
-import struct
 import sys
 import time
 
@@ -16,7 +15,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
 from . import shutdown
-from .cdr import skip_doubles, skip_string
+from .cdr import skip_doubles, skip_string, uint_at
 from .timing import duration_parts
 
 # Streams (/joint_states, torques, vibration): reliable with a deep queue, so that the 12-22 ms
@@ -76,16 +75,10 @@ def joint_trajectory_bytes(msg):
     """
     from rclpy.serialization import serialize_message
     raw = serialize_message(msg)
-    order = '<I' if raw[1] & 1 else '>I'
-    pos = skip_string(raw, 8)                            # stamp, frame_id
-    pos += -pos % 4
-    (names,) = struct.unpack_from(order, raw, 4 + pos)
-    pos += 4
+    names, pos = uint_at(raw, skip_string(raw, 8))       # after stamp, frame_id
     for _ in range(names):
         pos = skip_string(raw, pos)
-    pos += -pos % 4
-    (points,) = struct.unpack_from(order, raw, 4 + pos)
-    pos += 4
+    points, pos = uint_at(raw, pos)
     for _ in range(points):
         for _ in range(4):                               # positions ... effort
             pos = skip_doubles(raw, pos)
