@@ -65,15 +65,18 @@ class VibrationNode(Node):
 
     def _on_joint_states(self, raw):
         try:
-            try:
-                msg = self._read(raw)
-            except ValueError:
-                self.loop.bad_messages += 1       # follow() counts the messages it refuses
-                raise
+            msg = self._read(raw)
+        except ValueError as exc:
+            self.loop.bad_messages += 1           # as follow() counts the messages it refuses
+            return self._skip(exc)
+        try:
             self.loop.follow(msg.names, msg.position, self.get_clock().now().nanoseconds)
         except ValueError as exc:
-            self.get_logger().warn(f'skipping bad /joint_states ({self.loop.bad_messages}): '
-                                   f'{exc}', throttle_duration_sec=5.0)
+            self._skip(exc)
+
+    def _skip(self, exc):
+        self.get_logger().warn(f'skipping bad /joint_states ({self.loop.bad_messages}): {exc}',
+                               throttle_duration_sec=5.0)
 
     def _on_inject(self, request, response):
         try:
