@@ -60,7 +60,8 @@ class DashboardNode(Node):
                        ('play', PlayMotion, registry.PLAY_MOTION),
                        ('disturb', InjectDisturbance, registry.INJECT_DISTURBANCE))}
         self.calls = SuiteCalls(clients, p['call_timeout'])
-        self.server = DashboardServer(p['host'], p['port'], self, 1.0 / p['update_rate']).start()
+        self.server = DashboardServer(p['host'], p['port'], self, 1.0 / p['update_rate'],
+                                      calls=self.calls).start()
         self.get_logger().info(f'dashboard at {self.server.url}')
 
     def _read_or_none(self, raw):
@@ -85,7 +86,7 @@ class DashboardNode(Node):
     def _on_description(self, msg):
         self._urdf = msg.data
 
-    # The web server's backend (its threads): the live data, the URDF, the page's calls.
+    # The web server's backend (its threads): the live data and the URDF.
     def update(self, since):
         """Return what is new for one tab (:meth:`LiveState.update`)."""
         return self.live.update(since)
@@ -93,22 +94,6 @@ class DashboardNode(Node):
     def urdf(self):
         """Return the last /robot_description, or None."""
         return self._urdf
-
-    def fk(self, payload):
-        """FK panel call."""
-        return self.calls.fk(payload)
-
-    def ik(self, payload):
-        """IK panel call."""
-        return self.calls.ik(payload)
-
-    def play(self, payload):
-        """Motion button call."""
-        return self.calls.play(payload)
-
-    def disturb(self, payload):
-        """Disturbance button call."""
-        return self.calls.disturb(payload)
 
     def destroy_node(self):
         """Stop the web server (its event streams end: the tabs reconnect later), then the node."""

@@ -12,7 +12,7 @@ Routes:
   GET  /events             ``text/event-stream``: one ``data: {json}`` event per update period
                            with what is new (``backend.update(since)``, see ``live.LiveState``)
   POST /api/fk, /api/ik, /api/play, /api/disturb
-                           a JSON object in, ``backend.<name>(payload)`` -> a JSON object out;
+                           a JSON object in, ``calls.<name>(payload)`` -> a JSON object out;
                            :class:`~hubo_dashboard.inputs.InputError`: 400 with ``error``
 """
 
@@ -110,7 +110,7 @@ class _Handler(http.server.BaseHTTPRequestHandler):
         except ValueError:
             return self._json(400, {'error': 'the body is not JSON'})
         try:
-            result = getattr(self.server.backend, name)(payload)
+            result = getattr(self.server.calls, name)(payload)
         except InputError as exc:
             return self._json(400, {'error': str(exc)})
         except Exception as exc:  # noqa: B902 - the page gets the error, the server lives
@@ -124,10 +124,16 @@ class DashboardServer(http.server.ThreadingHTTPServer):
     daemon_threads = True
     allow_reuse_address = True
 
-    def __init__(self, host, port, backend, update_period=0.05):
-        """Bind ``host``:``port`` (port 0: any free one); updates every ``update_period`` s."""
+    def __init__(self, host, port, backend, update_period=0.05, calls=None):
+        """
+        Bind ``host``:``port`` (port 0: any free one); updates every ``update_period`` s.
+
+        ``backend`` gives ``update`` and ``urdf``; ``calls`` (default: ``backend``) the POST
+        routes' ``fk``, ``ik``, ``play`` and ``disturb``.
+        """
         super().__init__((host, port), _Handler)
         self.backend, self.update_period = backend, float(update_period)
+        self.calls = backend if calls is None else calls
         self.stopping = threading.Event()
         self._thread = None
 
