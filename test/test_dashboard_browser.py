@@ -12,12 +12,12 @@ them as root): skipped, with the reason, only outside CI.
 
 import math
 from pathlib import Path
-import socket
 import time
 
 from hubo_bringup.suite import default_params_file
 from hubo_bringup.testing import EntryScriptRun
-from hubo_dashboard.testing import browser_missing, chromium, must_skip_browser_tests
+from hubo_dashboard.testing import (browser_missing, chromium, free_port,
+                                    must_skip_browser_tests, until)
 from hubo_description import frames, registry
 from hubo_description.model import load_model
 from hubo_kinematics.kinematics import forward_kinematics
@@ -31,7 +31,6 @@ ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / 'out' / 'dashboard'
 DOMAIN_DASHBOARD = 37
 MODEL = load_model()
-WAIT_S = 30.0
 
 if must_skip_browser_tests():
     pytest.skip(browser_missing(), allow_module_level=True)
@@ -39,9 +38,7 @@ if must_skip_browser_tests():
 
 @pytest.fixture(scope='module')
 def suite(tmp_path_factory):
-    with socket.socket() as sock:
-        sock.bind(('127.0.0.1', 0))
-        port = sock.getsockname()[1]
+    port = free_port()
     params = yaml.safe_load(Path(default_params_file()).read_text())
     params[registry.NODE_DASHBOARD] = {'ros__parameters': {'port': port}}
     path = tmp_path_factory.mktemp('dashboard') / 'params.yaml'
@@ -66,16 +63,6 @@ def browser():
     OUT.mkdir(parents=True, exist_ok=True)
     with chromium(1300, 1500) as driver:
         yield driver
-
-
-def until(what, predicate, timeout=WAIT_S):
-    """Poll ``what()`` until ``predicate`` holds of it; return the last value."""
-    deadline = time.monotonic() + timeout
-    while True:
-        value = what()
-        if predicate(value) or time.monotonic() > deadline:
-            return value
-        time.sleep(0.05)
 
 
 def type_into(driver, element_id, text):

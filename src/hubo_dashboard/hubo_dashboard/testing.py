@@ -1,21 +1,37 @@
 """
 Test helpers of the dashboard (standard library; selenium only in :func:`chromium`).
 
-``post_json`` calls the page's JSON API as the page does; ``chromium`` starts Debian's chromium
-headless under chromedriver, or says why it cannot: the package tests and the system test of
-the whole suite drive the page with it. Browser tests skip, with the reason, when the browser
-is missing, except in CI (``CI=true``), where they fail.
+``post_json`` calls the page's JSON API as the page does, ``until`` polls what the page
+shows; ``chromium`` starts Debian's chromium headless under chromedriver, or says why it
+cannot: the package tests and the system test of the whole suite drive the page with it.
+Browser tests skip, with the reason, when the browser is missing, except in CI
+(``CI=true``), where they fail.
 """
 
 import contextlib
 import json
 import os
 import shutil
+import socket
 import urllib.error
 import urllib.request
 
 BROWSER = shutil.which('chromium') or shutil.which('chromium-browser')
 DRIVER = shutil.which('chromedriver')
+
+
+def free_port():
+    """Return a TCP port of 127.0.0.1 that is free now (for a dashboard under test)."""
+    with socket.socket() as sock:
+        sock.bind(('127.0.0.1', 0))
+        return sock.getsockname()[1]
+
+
+def until(read, predicate, timeout=30.0):
+    """Poll ``read()`` until ``predicate`` holds of it or ``timeout`` [s]; return the last read."""
+    from hubo_common.testing import wait_for
+    wait_for(lambda: predicate(read()), timeout)
+    return read()
 
 
 def post_json(url, body, timeout=30.0):

@@ -14,7 +14,7 @@ import time
 
 from hubo_dashboard.inputs import fk_request
 from hubo_dashboard.live import LiveState
-from hubo_dashboard.testing import browser_missing, chromium, must_skip_browser_tests
+from hubo_dashboard.testing import browser_missing, chromium, must_skip_browser_tests, until
 from hubo_dashboard.web import DashboardServer
 from hubo_description import frames, registry
 from hubo_description.model import load_model
@@ -76,12 +76,7 @@ def browser():
 
 def text_of(driver, element_id, predicate=bool):
     """Wait until the element's text satisfies ``predicate``; return it (last seen if not)."""
-    deadline = time.monotonic() + WAIT_S
-    while True:
-        text = driver.find_element('id', element_id).text
-        if predicate(text) or time.monotonic() > deadline:
-            return text
-        time.sleep(0.05)
+    return until(lambda: driver.find_element('id', element_id).text, predicate, WAIT_S)
 
 
 def test_the_page_goes_live_and_draws_the_legs_from_the_urdf(backend, browser):

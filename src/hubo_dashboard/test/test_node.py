@@ -1,14 +1,13 @@
 """The dashboard node as a process beside the kinematics node: its page talks to the suite."""
 
 import json
-import socket
 import time
 import urllib.error
 import urllib.request
 
 from hubo_common.ros import STREAM_QOS
 from hubo_common.testing import client_node, node_process, wait_for
-from hubo_dashboard.testing import post_json
+from hubo_dashboard.testing import free_port, post_json
 from hubo_description import frames, registry
 from hubo_description.model import load_model
 from hubo_description.urdf import robot_urdf
@@ -18,12 +17,6 @@ import pytest
 from sensor_msgs.msg import JointState
 
 MODEL = load_model()
-
-
-def free_port():
-    with socket.socket() as sock:
-        sock.bind(('127.0.0.1', 0))
-        return sock.getsockname()[1]
 
 
 def page_up(url):
