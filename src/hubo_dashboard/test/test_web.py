@@ -6,6 +6,7 @@ import time
 import urllib.error
 import urllib.request
 
+from hubo_common.testing import wait_for
 from hubo_dashboard.inputs import fk_request
 from hubo_dashboard.live import LiveState
 from hubo_dashboard.testing import post_json
@@ -120,7 +121,7 @@ def test_stopping_the_server_ends_the_streams(server):
     got = []
     thread = threading.Thread(target=read_events, args=(srv.url + 'events', 30.0, got))
     thread.start()
-    time.sleep(0.3)
+    assert wait_for(lambda: got, 5.0), 'no event before the stop'   # the stream is open
     srv.stop()
     thread.join(timeout=5.0)
     assert not thread.is_alive() and got
