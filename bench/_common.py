@@ -121,3 +121,35 @@ def percentiles(values, qs=(50, 99)):
     if values.size == 0:
         return tuple(float('nan') for _ in qs)
     return tuple(float(np.percentile(values, q)) for q in qs)
+
+
+GAP_S = (0.05, 0.10)           # [s] stream gaps counted by stream_figures
+
+
+def stream_figures(received, t_from, t_to, period_s=None):
+    """
+    Inter-arrival figures of one stream between receive times ``t_from`` and ``t_to`` [s].
+
+    ``received``: [(receive time [ns], header stamp [ns])]. Returns a dict: messages, max and
+    p99 inter-arrival [s], counts of gaps over each of GAP_S, and (with ``period_s``, the
+    stream's sample period) the samples missing from the stamp grid.
+
+    >>> r = [(int(t * 1e9), int(s * 1e9)) for t, s in [(0, 0), (.005, .005), (.1, .01)]]
+    >>> f = stream_figures(r, 0.0, 1.0, 0.005)
+    >>> f['messages'], round(f['max_gap_s'], 3), f['gaps_over_50ms'], f['missing_samples']
+    (3, 0.095, 1, 0)
+    """
+    import numpy as np
+    rows = [(r * 1e-9, s * 1e-9) for r, s in received if t_from <= r * 1e-9 <= t_to]
+    recv = np.array([r for r, _ in rows])
+    gaps = np.diff(recv) if recv.size > 1 else np.zeros(0)
+    out = {'messages': int(recv.size),
+           'max_gap_s': float(gaps.max()) if gaps.size else float('nan'),
+           'p99_gap_s': percentiles(gaps, (99,))[0]}
+    for limit in GAP_S:
+        out[f'gaps_over_{int(limit * 1e3)}ms'] = int(np.sum(gaps > limit))
+    if period_s:
+        stamps = np.unique([s for _, s in rows])
+        steps = np.rint(np.diff(stamps) / period_s) if stamps.size > 1 else np.zeros(0)
+        out['missing_samples'] = int(np.sum(np.maximum(steps - 1, 0)))
+    return out
