@@ -17,13 +17,12 @@ import time
 from hubo_bringup.suite import default_params_file
 from hubo_bringup.testing import EntryScriptRun
 from hubo_dashboard.testing import (browser_missing, chromium, free_port,
-                                    must_skip_browser_tests, until)
+                                    must_skip_browser_tests, type_into, until)
 from hubo_description import frames, registry
 from hubo_description.model import load_model
 from hubo_kinematics.kinematics import forward_kinematics
 import numpy as np
 import pytest
-from selenium.webdriver.support.ui import Select
 from suite_run import domain
 import yaml
 
@@ -61,35 +60,42 @@ def suite(tmp_path_factory):
 @pytest.fixture(scope='module')
 def browser():
     OUT.mkdir(parents=True, exist_ok=True)
-    with chromium(1300, 1500) as driver:
+    with chromium(1400, 1400) as driver:
         yield driver
 
 
-def type_into(driver, element_id, text):
-    box = driver.find_element('id', element_id)
-    box.clear()
-    box.send_keys(text)
+def text(driver, css):
+    return driver.find_element('css selector', css).text
 
 
 def value(driver, element_id):
     return driver.find_element('id', element_id).get_attribute('value')
 
 
-def text(driver, element_id):
-    return driver.find_element('id', element_id).text
+def click(driver, css):
+    driver.find_element('css selector', css).click()
+
+
+def live_knee(driver):
+    """The left knee's angle shown in the live table [deg] (text)."""
+    for row in driver.find_elements('css selector', '.hubo-live tbody tr'):
+        cells = [c.text for c in row.find_elements('css selector', 'td')]
+        if cells and cells[0] == 'knee_pitch [deg]':
+            return cells[1]
+    return ''
 
 
 def test_the_dashboard_drives_the_suite(suite, browser):
     run, url = suite
     browser.get(url)
-    assert until(lambda: text(browser, 'status'), lambda t: t == 'live') == 'live'
+    assert until(lambda: text(browser, '.hubo-status'), lambda t: t == 'live') == 'live'
 
     # FK: joints typed in degrees, the foot shown is the suite's FK.
     q_deg = [4.0, -3.0, -25.0, 50.0, -25.0, 3.0]
     for k, v in enumerate(q_deg):
         type_into(browser, f'fk-left-{k}', str(v))
-    browser.find_element('id', 'fk-left').click()
-    until(lambda: text(browser, 'fk-message'), lambda t: 'foot at' in t)
+    click(browser, '.hubo-fk-left')
+    until(lambda: text(browser, '.hubo-fk-message'), lambda t: 'foot at' in t)
     shown = [float(value(browser, f'fk-{axis}')) for axis in 'xyz']
     T = frames.transform_from_dh_base(forward_kinematics('left', np.radians(q_deg)),
                                       registry.FRAME_BASE_LINK)
@@ -98,47 +104,54 @@ def test_the_dashboard_drives_the_suite(suite, browser):
 
     # IK: the joints shown (degrees, 2 decimals) reach the target.
     target = (0.1, -0.15, -1.1)
-    Select(browser.find_element('id', 'ik-leg')).select_by_visible_text('right')
+    browser.find_element('xpath', "//*[contains(@class, 'hubo-ik-leg')]//button[.='right']"
+                         ).click()
     for axis, v in zip('xyz', target):
         type_into(browser, f'ik-{axis}', str(v))
-    browser.find_element('id', 'ik-solve').click()
-    until(lambda: text(browser, 'ik-message'), lambda t: t.startswith('robust'))
+    click(browser, '.hubo-ik-solve')
+    until(lambda: text(browser, '.hubo-ik-message'), lambda t: t.startswith('robust'))
     q = np.radians([float(value(browser, f'ik-q-{k}')) for k in range(6)])
     T = frames.transform_from_dh_base(forward_kinematics('right', q), registry.FRAME_BASE_LINK)
     assert np.linalg.norm(T[:3, 3] - target) < 1e-3
-    assert float(text(browser, 'ik-error')) < 1e-6
+    assert float(value(browser, 'ik-error')) < 1e-6
     browser.save_screenshot(str(OUT / 'ik.png'))
 
     # Refusals: the service's words for an unreachable target, the server's for a bad box.
     type_into(browser, 'ik-z', '-3.0')
-    browser.find_element('id', 'ik-solve').click()
-    message = until(lambda: browser.find_element('id', 'ik-message'),
+    click(browser, '.hubo-ik-solve')
+    message = until(lambda: browser.find_element('css selector', '.hubo-ik-message'),
                     lambda e: 'error' in e.get_attribute('class') and e.text)
     assert 'error' in message.get_attribute('class') and message.text
     browser.save_screenshot(str(OUT / 'ik_unreachable.png'))
     type_into(browser, 'ik-x', '0.1m')
-    browser.find_element('id', 'ik-solve').click()
-    assert until(lambda: text(browser, 'ik-message'),
+    click(browser, '.hubo-ik-solve')
+    assert until(lambda: text(browser, '.hubo-ik-message'),
                  lambda t: "x: '0.1m' is not a number" in t) == "x: '0.1m' is not a number"
     browser.save_screenshot(str(OUT / 'ik_malformed.png'))
 
     # Walk: the joint boxes change, the torque figures get data.
-    browser.find_element('css selector', 'button.play[data-motion="walk"]').click()
-    assert until(lambda: text(browser, 'play-message'), lambda t: 'playing walk' in t)
-    knee = 'live-l_knee_pitch'
-    first = until(lambda: text(browser, knee), bool)
-    assert until(lambda: text(browser, knee), lambda t: t != first) != first
-    assert until(lambda: browser.execute_script('return history.torques.length'),
-                 lambda n: n > 20) > 20
+    click(browser, '.hubo-play-walk')
+    assert until(lambda: text(browser, '.hubo-play-message'), lambda t: 'playing walk' in t)
+    first = until(lambda: live_knee(browser), bool)
+    assert until(lambda: live_knee(browser), lambda t: t != first) != first
+    points = "return document.querySelector('.hubo-torques').data.map(t => t.x.length)"
+    lengths = until(lambda: browser.execute_script(points), lambda n: n and min(n) > 20)
+    assert len(lengths) == 12 and min(lengths) > 20
     time.sleep(2.0)                                  # a few seconds of the figures
     browser.save_screenshot(str(OUT / 'walk.png'))
 
-    # The dashboard process dies: the supervisor restarts it, the page reconnects by itself.
+    # The dashboard process dies: the supervisor restarts it, the page reconnects by itself
+    # (NiceGUI shows "connection lost", then reloads the page from the new server).
+    client = browser.execute_script('return window.clientId')
     dashboard = run.child(registry.NODE_DASHBOARD)
     assert dashboard is not None
     dashboard.kill()
-    assert until(lambda: text(browser, 'status'), lambda t: t != 'live') == 'reconnecting...'
-    assert until(lambda: text(browser, 'status'), lambda t: t == 'live', 60.0) == 'live'
+    popup = "return document.getElementById('popup').ariaHidden"
+    assert until(lambda: browser.execute_script(popup), lambda v: v == 'false') == 'false'
+    browser.save_screenshot(str(OUT / 'disconnected.png'))
+    assert until(lambda: browser.execute_script('return window.clientId'),
+                 lambda c: c and c != client, 60.0) != client
+    assert until(lambda: text(browser, '.hubo-status'), lambda t: t == 'live', 60.0) == 'live'
     assert run.child(registry.NODE_DASHBOARD, not_pid=dashboard.pid) is not None
+    assert math.isfinite(float(until(lambda: live_knee(browser), bool)))
     browser.save_screenshot(str(OUT / 'reconnected.png'))
-    assert math.isfinite(float(until(lambda: text(browser, knee), bool)))

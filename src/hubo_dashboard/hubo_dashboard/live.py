@@ -11,6 +11,35 @@ second of the last ``window_s`` seconds, so a 1 kHz stream costs a tab 50 points
 
 import collections
 import threading
+import time
+
+
+POINTS_PER_S = 50.0        # [Hz] of the windows: what a figure can show of a 1 kHz stream
+
+
+class RateGate:
+    """
+    Let through at most one stamp per ``1 / rate_hz`` s; a stamp that went back restarts it.
+
+    The node asks it before it reads a message, so that a 1 kHz stream costs the display
+    the reading of ``rate_hz`` messages a second.
+
+    >>> gate = RateGate(10.0)
+    >>> [t for t in (0.0, 0.05, 0.1, 0.12, 0.2, 0.05) if gate(t)]
+    [0.0, 0.1, 0.2, 0.05]
+    """
+
+    def __init__(self, rate_hz):
+        """At most ``rate_hz`` [Hz]."""
+        self.period = 1.0 / float(rate_hz)
+        self._next_t = None
+
+    def __call__(self, t):
+        """Tell whether stamp ``t`` [s] passes (and, if so, count it)."""
+        if self._next_t is not None and self._next_t - self.period - 1e-9 < t < self._next_t:
+            return False
+        self._next_t = t + self.period
+        return True
 
 
 class Series:
@@ -28,16 +57,14 @@ class Series:
 
     def __init__(self, window_s, rate_hz):
         """Keep ``window_s`` [s] of points, at most ``rate_hz`` [Hz] of them."""
-        self.window_s, self.period = float(window_s), 1.0 / float(rate_hz)
+        self.window_s, self._gate = float(window_s), RateGate(rate_hz)
         self.points = collections.deque()
-        self._next_t = None
 
     def add(self, t, values):
         """Add ``values`` (a list) at stamp ``t`` [s] unless too soon after the last point."""
-        if self._next_t is not None and self._next_t - self.period < t < self._next_t:
+        if not self._gate(t):
             return              # decimated; a stamp that went back restarts the grid
         self.points.append((t, values))
-        self._next_t = t + self.period
         while self.points and self.points[0][0] < t - self.window_s:
             self.points.popleft()
 
@@ -53,10 +80,11 @@ class LiveState:
 
     STREAMS = ('torques', 'vibration_state', 'vibration_open_loop')
 
-    def __init__(self, window_s=5.0, rate_hz=50.0):
+    def __init__(self, window_s=5.0, rate_hz=POINTS_PER_S):
         """Windows of ``window_s`` [s] at ``rate_hz`` [Hz] at most."""
         self._lock = threading.Lock()
         self.joints = {'stamp': None, 'names': [], 'positions': []}
+        self._joints_at = None             # time.monotonic() of the last joint state
         self.windows = {name: Series(window_s, rate_hz) for name in self.STREAMS}
         self.names = {name: [] for name in self.STREAMS}
         self.motion = ''
@@ -66,6 +94,7 @@ class LiveState:
         with self._lock:
             self.joints = {'stamp': stamp, 'names': list(names),
                            'positions': [float(x) for x in positions]}
+            self._joints_at = time.monotonic()
 
     def sample(self, stream, stamp, names, values):
         """Add a sample of ``stream`` (one of :data:`STREAMS`) at ``stamp`` [s]."""
@@ -78,14 +107,25 @@ class LiveState:
         with self._lock:
             self.motion = str(motion)
 
+    def latest(self):
+        """
+        Return the latest joint state, its age and the motion (what the live boxes show).
+
+        ``joints_age``: seconds since the last joint state arrived (None: none yet).
+        """
+        with self._lock:
+            age = None if self._joints_at is None else time.monotonic() - self._joints_at
+            return {'joints': dict(self.joints), 'joints_age': age, 'motion': self.motion}
+
     def update(self, since):
         """
         Return what is new for a tab: a JSON-ready dict, and the ``since`` for its next update.
 
         ``since``: ``{stream: stamp of the last point sent}`` of this tab (empty at first).
+        The dict has :meth:`latest`'s keys and one window part per stream.
         """
+        out = self.latest()
         with self._lock:
-            out = {'joints': dict(self.joints), 'motion': self.motion}
             after = dict(since)
             for name in self.STREAMS:
                 points = self.windows[name].since(since.get(name))

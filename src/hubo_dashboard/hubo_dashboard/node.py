@@ -11,13 +11,16 @@ Serves ``http://<host>:<port>/`` (default ``http://127.0.0.1:8080/``: loopback o
   ``/open_loop`` (raw, best effort: a display never slows the streams; read with
   ``hubo_common.cdr``), ``/robot_description`` (the 3D view's URDF) and
   ``/hubo/bringup/motion``; the page gets their decimated windows (:mod:`hubo_dashboard.live`)
-  over server-sent events, ``update_rate`` times a second.
+  over NiceGUI's websocket (:mod:`hubo_dashboard.page`).
 
-Parameters: ``host``, ``port``, ``update_rate`` [Hz], ``window`` [s], ``call_timeout`` [s]
+Parameters: ``host``, ``port``, ``update_rate``, ``view_rate``, ``figure_rate`` [Hz], ``window``
+[s], ``call_timeout`` [s]
 (:data:`hubo_dashboard.settings.SPECS`).
 """
 
-from hubo_common.cdr import JointStateReader
+import struct
+
+from hubo_common.cdr import header_stamp, JointStateReader
 from hubo_common.params import NodeParameters
 from hubo_common.ros import DESCRIPTION_QOS, PLAN_QOS, run_node, SERVICE_QOS, stream_executor
 from hubo_description import registry
@@ -28,13 +31,15 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from .calls import SuiteCalls
-from .live import LiveState
+from .live import LiveState, POINTS_PER_S, RateGate
 from .settings import SPECS
 from .web import DashboardServer
 
+RATES = ('update_rate', 'view_rate', 'figure_rate')
 # A display takes what it can: best effort never makes a reliable publisher wait or resend.
 DISPLAY_QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
-STREAMS = {registry.JOINT_TORQUES: 'torques', registry.VIBRATION_STATE: 'vibration_state',
+STREAMS = {registry.JOINT_STATES: 'joints', registry.JOINT_TORQUES: 'torques',
+           registry.VIBRATION_STATE: 'vibration_state',
            registry.VIBRATION_OPEN_LOOP: 'vibration_open_loop'}
 
 
@@ -44,9 +49,7 @@ class DashboardNode(Node):
     def __init__(self, **kwargs):
         super().__init__(registry.NODE_DASHBOARD, **kwargs)
         p = NodeParameters(self, SPECS).values
-        self.live, self._read, self._urdf = LiveState(p['window']), JointStateReader(), None
-        self.create_subscription(JointState, registry.JOINT_STATES, self._on_joint_states,
-                                 DISPLAY_QOS, raw=True)
+        self.live, self._urdf = LiveState(p['window']), None
         for topic, stream in STREAMS.items():
             self.create_subscription(JointState, topic, self._stream_callback(stream),
                                      DISPLAY_QOS, raw=True)
@@ -60,33 +63,40 @@ class DashboardNode(Node):
                        ('play', PlayMotion, registry.PLAY_MOTION),
                        ('disturb', InjectDisturbance, registry.INJECT_DISTURBANCE))}
         self.calls = SuiteCalls(clients, p['call_timeout'])
-        self.server = DashboardServer(p['host'], p['port'], self, 1.0 / p['update_rate'],
-                                      calls=self.calls).start()
+        try:
+            self.server = DashboardServer(p['host'], p['port'], self, self.calls,
+                                          [1.0 / p[rate] for rate in RATES], p['window']).start()
+        except OSError as exc:
+            raise RuntimeError(f'cannot serve on {p["host"]}:{p["port"]}: {exc}') from None
         self.get_logger().info(f'dashboard at {self.server.url}')
 
-    def _read_or_none(self, raw):
-        try:
-            return self._read(raw)
-        except ValueError:
-            return None                    # a display skips what it cannot read
-
-    def _on_joint_states(self, raw):
-        msg = self._read_or_none(raw)
-        if msg is not None:
-            self.live.joint_state(msg.stamp, msg.names, msg.position)
-
     def _stream_callback(self, stream):
+        gate, read = RateGate(POINTS_PER_S), JointStateReader()
+
         def callback(raw):
-            msg = self._read_or_none(raw)
-            if msg is not None:
-                values = msg.effort if stream == 'torques' else msg.position
-                self.live.sample(stream, msg.stamp, msg.names, values)
+            # Only what the page can show is read: the stamp decides, before the message.
+            try:
+                sec, nanosec = header_stamp(raw)
+                if not gate(sec + 1e-9 * nanosec):
+                    return
+                msg = read(raw)
+            except (ValueError, struct.error):
+                return                     # a display skips what it cannot read
+            if stream == 'joints':
+                self.live.joint_state(msg.stamp, msg.names, msg.position)
+            else:
+                self.live.sample(stream, msg.stamp, msg.names,
+                                 msg.effort if stream == 'torques' else msg.position)
         return callback
 
     def _on_description(self, msg):
         self._urdf = msg.data
 
     # The web server's backend (its threads): the live data and the URDF.
+    def latest(self):
+        """Return the latest joint state (:meth:`LiveState.latest`)."""
+        return self.live.latest()
+
     def update(self, since):
         """Return what is new for one tab (:meth:`LiveState.update`)."""
         return self.live.update(since)

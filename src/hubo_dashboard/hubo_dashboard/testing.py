@@ -1,18 +1,27 @@
 """
 Test helpers of the dashboard (standard library; selenium only in :func:`chromium`).
 
-``post_json`` calls the page's JSON API as the page does, ``until`` polls what the page
-shows; ``chromium`` starts Debian's chromium headless under chromedriver, or says why it
-cannot: the package tests and the system test of the whole suite drive the page with it.
-Browser tests skip, with the reason, when the browser is missing, except in CI
-(``CI=true``), where they fail.
+``post_json`` calls the dashboard's JSON API, ``until`` polls what the page shows;
+``chromium`` starts Debian's chromium headless under chromedriver, or says why it cannot: the
+package tests and the system test of the whole suite drive the page with it. Browser tests
+skip, with the reason, when the browser is missing, except in CI (``CI=true``), where they
+fail.
+
+``python -m hubo_dashboard.testing --port P`` serves the real page on a :class:`FakeSuite`
+(no ROS): the package's web and browser tests run it as a process, since NiceGUI keeps one
+app per process.
 """
 
+import argparse
 import contextlib
 import json
+import math
 import os
 import shutil
+import signal
 import socket
+import threading
+import time
 import urllib.error
 import urllib.request
 
@@ -46,6 +55,45 @@ def post_json(url, body, timeout=30.0):
         return exc.code, json.loads(exc.read())
 
 
+def page_answers(url):
+    """Tell whether ``url`` answers 200 now."""
+    try:
+        with urllib.request.urlopen(url, timeout=2) as reply:
+            return reply.status == 200
+    except (OSError, urllib.error.HTTPError):
+        return False
+
+
+@contextlib.contextmanager
+def fake_dashboard(port=None, args=(), timeout=60.0):
+    """
+    Run ``python -m hubo_dashboard.testing`` on ``port`` (None: a free one); yield its Popen.
+
+    The Popen has ``url``; ``output`` (stdout and stderr) once the block is left.
+    """
+    import subprocess
+    import sys
+    port = free_port() if port is None else port
+    proc = subprocess.Popen([sys.executable, '-m', 'hubo_dashboard.testing', '--port', str(port),
+                             *args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    proc.url = f'http://127.0.0.1:{port}/'
+    try:
+        deadline = time.monotonic() + timeout
+        while not page_answers(proc.url):
+            assert proc.poll() is None, proc.communicate()[0]
+            assert time.monotonic() < deadline, 'the fake dashboard did not come up'
+            time.sleep(0.1)
+        yield proc
+    finally:
+        if proc.poll() is None:
+            proc.terminate()
+        try:
+            proc.output = proc.communicate(timeout=10)[0]
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.output = proc.communicate()[0]
+
+
 def browser_missing():
     """Return why no browser test can run here (None: chromium and chromedriver are there)."""
     if BROWSER is None or DRIVER is None:
@@ -56,6 +104,15 @@ def browser_missing():
 def must_skip_browser_tests():
     """Tell whether browser tests skip here: no browser, outside CI."""
     return browser_missing() is not None and os.environ.get('CI') != 'true'
+
+
+def type_into(driver, element_id, text):
+    """Replace the text of the page's box ``element_id`` by ``text``, as a user types it."""
+    from selenium.webdriver.common.keys import Keys
+    box = driver.find_element('id', element_id)
+    box.send_keys(Keys.CONTROL, 'a')                # clear() is undone by the page's model
+    box.send_keys(Keys.BACKSPACE)
+    box.send_keys(text)
 
 
 @contextlib.contextmanager
@@ -74,3 +131,104 @@ def chromium(width=1400, height=1100):
         yield driver
     finally:
         driver.quit()
+
+
+class FakeSuite:
+    """
+    The node's side of the server without ROS: a LiveState fed at 100 Hz, calls answered here.
+
+    The joints hold :data:`FAKE_Q` [rad]; the torques are sines. ``fk`` answers with the core's
+    DH FK of what passed validation and counts the calls that were sent (``fake fk #n``);
+    ``ik`` fails as a broken service would; ``play`` and ``disturb`` say what they got.
+    """
+
+    def __init__(self, urdf_after=0.0, rate_hz=100.0):
+        """Publish the URDF ``urdf_after`` [s] after the start."""
+        from hubo_description.model import load_model
+        from .live import LiveState
+        self.model, self.live, self.sent = load_model(), LiveState(), 0
+        self._urdf_at = time.monotonic() + urdf_after
+        self._stop = threading.Event()
+        self._period = 1.0 / rate_hz
+        threading.Thread(target=self._feed, daemon=True).start()
+
+    def _feed(self):
+        names = list(self.model.joint_names)
+        hips = ['l_hip_roll', 'l_hip_pitch']
+        while not self._stop.wait(self._period):
+            t = time.time()
+            self.live.joint_state(t, names, FAKE_Q)
+            self.live.sample('torques', t, names, [10.0 * math.sin(t + k) for k in range(12)])
+            self.live.sample('vibration_state', t, hips, [0.01 * math.sin(3 * t), 0.0])
+            self.live.sample('vibration_open_loop', t, hips, [0.02 * math.sin(3 * t), 0.0])
+
+    def latest(self):
+        """Return the latest joint state (:meth:`LiveState.latest`)."""
+        return self.live.latest()
+
+    def update(self, since):
+        """Return what is new for a tab (:meth:`LiveState.update`)."""
+        return self.live.update(since)
+
+    def urdf(self):
+        """Return the URDF once ``urdf_after`` has passed (None before)."""
+        from hubo_description.urdf import robot_urdf
+        return robot_urdf(self.model) if time.monotonic() >= self._urdf_at else None
+
+    def fk(self, payload):
+        """Foot position [m] in base_link by the core's FK of the validated joints."""
+        from hubo_description import frames, registry
+        from hubo_kinematics.kinematics import forward_kinematics
+        from .inputs import fk_request
+        leg, q, _ = fk_request(payload)
+        self.sent += 1
+        T = frames.transform_from_dh_base(forward_kinematics(leg, q), registry.FRAME_BASE_LINK)
+        return {'ok': True, 'message': f'fake fk #{self.sent}', 'frame': 'base_link',
+                'position': T[:3, 3].tolist(), 'q_rad': q}
+
+    def ik(self, payload):
+        """Fail as a service whose solver raised would."""
+        from .inputs import ik_request
+        ik_request(payload)
+        raise RuntimeError('solver exploded')
+
+    def play(self, payload):
+        """Say which motion was asked for."""
+        from .inputs import play_request
+        motion, loop, speed = play_request(payload)
+        return {'ok': True, 'message': f'fake playing {motion} (loop {loop}, speed {speed:g})'}
+
+    def disturb(self, payload):
+        """Say which disturbance was asked for."""
+        from .inputs import disturbance_request
+        axis, kind, magnitude = disturbance_request(payload)
+        return {'ok': True, 'message': f'fake {kind} {magnitude:g} on {axis or "both"}'}
+
+
+FAKE_Q = (0.1, -0.05, -0.4, 0.8, -0.35, 0.05, -0.1, 0.05, 0.3, 0.6, -0.2, -0.05)
+"""The fake suite's joint positions [rad], in the model's joint order."""
+
+
+def main(argv=None):
+    """Serve the page on a :class:`FakeSuite` until SIGTERM or SIGINT."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    parser.add_argument('--port', type=int, default=0)
+    parser.add_argument('--urdf-after', type=float, default=0.0)
+    parser.add_argument('--rates', type=float, nargs=3, default=(25.0, 10.0, 5.0),
+                        help='of the live table, the 3D view and the figures [Hz]')
+    args = parser.parse_args(argv)
+    from .web import DashboardServer
+    suite = FakeSuite(args.urdf_after)
+    server = DashboardServer('127.0.0.1', args.port, suite, suite,
+                             [1.0 / rate for rate in args.rates])
+    stop = threading.Event()
+    for signum in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(signum, lambda *_: stop.set())
+    server.start()
+    print(f'fake dashboard {server.url}', flush=True)
+    stop.wait()
+    server.stop()
+
+
+if __name__ == '__main__':
+    main()

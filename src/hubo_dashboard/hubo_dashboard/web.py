@@ -1,159 +1,131 @@
 """
-The dashboard's web server: the page, a JSON API and a server-sent event stream.
+The dashboard's web server: NiceGUI's page (:mod:`hubo_dashboard.page`) and a JSON API.
 
-Pure Python (the standard library's threading HTTP server), no ROS: the node hands it a
-``backend`` with the calls below, and tests hand it a fake one. One thread per connection, so
-that any number of tabs can be open; each tab's ``/events`` stream is its own thread.
+No ROS: the node hands it a ``backend`` (``latest()``, ``update(since)``, ``urdf()``) and its
+``calls``,
+tests hand it fakes. NiceGUI is mounted in a FastAPI app (``ui.run_with``), served by uvicorn
+in a background thread on a socket bound here, so that ``port`` 0 gives any free port and a
+port in use fails at once with the reason. NiceGUI keeps one app per process: one
+:class:`DashboardServer` per process.
 
-Routes:
-  GET  /                   the page (``static/index.html``)
-  GET  /static/<file>      its script and style (files of ``static/`` only)
+Routes besides the page (for scripts and tests; the page itself does not need them):
   GET  /api/urdf           the robot description (``backend.urdf()``; 503 until known)
-  GET  /events             ``text/event-stream``: one ``data: {json}`` event per update period
-                           with what is new (``backend.update(since)``, see ``live.LiveState``)
+  GET  /api/live           what a new tab gets first: the latest joint state, the windows
   POST /api/fk, /api/ik, /api/play, /api/disturb
                            a JSON object in, ``calls.<name>(payload)`` -> a JSON object out;
                            :class:`~hubo_dashboard.inputs.InputError`: 400 with ``error``
 """
 
-import http.server
-import json
-from pathlib import Path
+import importlib
+import socket
 import threading
 import time
 
+from fastapi import FastAPI, Request
+from fastapi.responses import JSONResponse, Response
+from nicegui import run, ui
+import uvicorn
+
 from .inputs import InputError
+from .live import POINTS_PER_S
+from .page import DashboardPage
 
-STATIC_DIR = Path(__file__).resolve().parent / 'static'
-CONTENT_TYPES = {'.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8',
-                 '.css': 'text/css; charset=utf-8'}
-MAX_BODY = 16384                       # [bytes] of a request body: the panels send < 1 kB
 POST_ROUTES = ('fk', 'ik', 'play', 'disturb')
+MAX_BODY = 16384                        # [bytes] of a request body: the panels send < 1 kB
+START_TIMEOUT_S = 30.0
 
 
-class _Handler(http.server.BaseHTTPRequestHandler):
-    server_version = 'hubo_dashboard'
-    protocol_version = 'HTTP/1.1'
+def _api(app, backend, calls):
+    @app.get('/api/urdf')
+    def urdf():
+        text = backend.urdf()
+        if text is None:
+            return JSONResponse({'error': 'no /robot_description received yet'}, 503)
+        return Response(text, media_type='application/xml')
 
-    def log_message(self, fmt, *args):           # the node logs what matters
-        pass
+    @app.get('/api/live')
+    def live():
+        return backend.update({})[0]
 
-    def _send(self, code, body, content_type='application/json'):
-        data = body if isinstance(body, bytes) else body.encode()
-        self.send_response(code)
-        self.send_header('Content-Type', content_type)
-        self.send_header('Content-Length', str(len(data)))
-        self.send_header('Cache-Control', 'no-store')
-        self.send_header('Connection', 'close')
-        self.end_headers()
-        self.close_connection = True
-        self.wfile.write(data)
-
-    def _json(self, code, obj):
-        self._send(code, json.dumps(obj, allow_nan=False))
-
-    def do_GET(self):                            # noqa: N802 - http.server's name
-        path = self.path.split('?', 1)[0]
-        if path in ('/', '/index.html'):
-            return self._static('index.html')
-        if path.startswith('/static/'):
-            return self._static(path[len('/static/'):])
-        if path == '/api/urdf':
-            text = self.server.backend.urdf()
-            if text is None:
-                return self._json(503, {'error': 'no /robot_description received yet'})
-            return self._send(200, text, 'application/xml; charset=utf-8')
-        if path == '/events':
-            return self._events()
-        self._json(404, {'error': f'no such page: {path}'})
-
-    def _static(self, name):
-        files = {p.name: p for p in STATIC_DIR.iterdir() if p.is_file()}
-        if name not in files:                    # no paths: only the files of static/
-            return self._json(404, {'error': f'no such file: {name}'})
-        content_type = CONTENT_TYPES.get(files[name].suffix, 'application/octet-stream')
-        self._send(200, files[name].read_bytes(), content_type)
-
-    def _events(self):
-        self.send_response(200)
-        self.send_header('Content-Type', 'text/event-stream')
-        self.send_header('Cache-Control', 'no-store')
-        self.send_header('Connection', 'close')
-        self.end_headers()
-        self.close_connection = True
-        since, period = {}, self.server.update_period
-        next_t = time.monotonic()
-        try:
-            # retry: the browser reconnects by itself 1 s after the stream ends (a restart).
-            self.wfile.write(b'retry: 1000\n\n')
-            while not self.server.stopping.is_set():
-                update, since = self.server.backend.update(since)
-                self.wfile.write(b'data: ' + json.dumps(update).encode() + b'\n\n')
-                self.wfile.flush()
-                next_t += period
-                self.server.stopping.wait(max(0.0, next_t - time.monotonic()))
-        except (BrokenPipeError, ConnectionResetError):
-            pass                                 # the tab was closed
-
-    def do_POST(self):                           # noqa: N802 - http.server's name
-        name = self.path.split('?', 1)[0].removeprefix('/api/')
+    @app.post('/api/{name}')
+    async def call(name: str, request: Request):
         if name not in POST_ROUTES:
-            return self._json(404, {'error': f'no such call: {self.path}'})
+            return JSONResponse({'error': f'no such call: {name}'}, 404)
+        body = await request.body()
+        if not 0 < len(body) <= MAX_BODY:
+            return JSONResponse({'error': f'a JSON body of 1 to {MAX_BODY} bytes is needed'},
+                                400)
         try:
-            length = int(self.headers.get('Content-Length', '0'))
+            payload = await request.json()
         except ValueError:
-            length = -1
-        if not 0 < length <= MAX_BODY:
-            return self._json(400, {'error': f'a JSON body of 1 to {MAX_BODY} bytes is needed'})
+            return JSONResponse({'error': 'the body is not JSON'}, 400)
         try:
-            payload = json.loads(self.rfile.read(length))
-        except ValueError:
-            return self._json(400, {'error': 'the body is not JSON'})
-        try:
-            result = getattr(self.server.calls, name)(payload)
+            return await run.io_bound(getattr(calls, name), payload)
         except InputError as exc:
-            return self._json(400, {'error': str(exc)})
-        except Exception as exc:  # noqa: B902 - the page gets the error, the server lives
-            return self._json(500, {'error': f'{exc.__class__.__name__}: {exc}'})
-        self._json(200, result)
+            return JSONResponse({'error': str(exc)}, 400)
+        except Exception as exc:  # noqa: B902 - the caller gets the error, the server lives
+            return JSONResponse({'error': f'{exc.__class__.__name__}: {exc}'}, 500)
 
 
-class DashboardServer(http.server.ThreadingHTTPServer):
-    """The dashboard at ``http://host:port``, serving ``backend``; :meth:`start` runs it."""
+class DashboardServer:
+    """The dashboard at ``http://host:port``; :meth:`start` serves it in a thread."""
 
-    daemon_threads = True
-    allow_reuse_address = True
-
-    def __init__(self, host, port, backend, update_period=0.05, calls=None):
+    def __init__(self, host, port, backend, calls, periods=(0.04, 0.1, 0.2), window_s=5.0,
+                 points_per_s=POINTS_PER_S):
         """
-        Bind ``host``:``port`` (port 0: any free one); updates every ``update_period`` s.
+        Bind ``host``:``port`` (0: any free port); OSError if that cannot be done.
 
-        ``backend`` gives ``update`` and ``urdf``; ``calls`` (default: ``backend``) the POST
-        routes' ``fk``, ``ik``, ``play`` and ``disturb``.
+        ``periods`` [s]: of the live table, the 3D view and the figures of each tab
+        (:class:`~hubo_dashboard.page.DashboardPage`); the figures hold ``window_s`` [s].
         """
-        super().__init__((host, port), _Handler)
-        self.backend, self.update_period = backend, float(update_period)
-        self.calls = backend if calls is None else calls
-        self.stopping = threading.Event()
+        family = socket.AF_INET6 if ':' in host else socket.AF_INET
+        self._socket = socket.socket(family, socket.SOCK_STREAM)
+        self._socket.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            self._socket.bind((host, port))
+        except OSError:
+            self._socket.close()
+            raise
+        self.host, self.port = host, self._socket.getsockname()[1]
+        app = FastAPI()
+        _api(app, backend, calls)
+        ui.run_with(app, root=lambda: DashboardPage(backend, calls, periods, window_s,
+                                                    points_per_s),
+                    title='HUBO FX-1 dashboard', show_welcome_message=False,
+                    reconnect_timeout=3.0)
+        # Compressing a few hundred bytes 25 times a second per tab costs more than it saves
+        # on loopback.
+        self._server = uvicorn.Server(uvicorn.Config(app, log_level='warning', ws='wsproto',
+                                                     ws_per_message_deflate=False,
+                                                     lifespan='on'))
         self._thread = None
 
     @property
     def url(self):
         """Return the page's address."""
-        host, port = self.server_address[:2]
-        return f'http://{host}:{port}/'
+        host = f'[{self.host}]' if ':' in self.host else self.host
+        return f'http://{host}:{self.port}/'
 
     def start(self):
-        """Serve in a background thread."""
-        self._thread = threading.Thread(target=self.serve_forever, kwargs={'poll_interval': 0.2},
+        """Serve in a background thread; RuntimeError if the server did not come up."""
+        # The 3D view's model needs pinocchio (a second to import): not at the node's start,
+        # and not on the page's event loop when the first tab opens.
+        threading.Thread(target=importlib.import_module, args=('hubo_dashboard.view',),
+                         name='hubo_dashboard_import', daemon=True).start()
+        self._thread = threading.Thread(target=self._server.run,
+                                        kwargs={'sockets': [self._socket]},
                                         name='hubo_dashboard_http', daemon=True)
         self._thread.start()
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while not self._server.started:
+            if not self._thread.is_alive() or time.monotonic() > deadline:
+                raise RuntimeError(f'the dashboard server did not start on {self.url}')
+            time.sleep(0.02)
         return self
 
     def stop(self):
-        """End the event streams and stop serving."""
-        self.stopping.set()
-        self.shutdown()
-        self.server_close()
+        """Close the tabs' connections (they reconnect later) and stop serving."""
+        self._server.should_exit = True
         if self._thread is not None:
-            self._thread.join(timeout=2.0)
+            self._thread.join(timeout=5.0)
+        self._socket.close()

@@ -1,136 +1,163 @@
 """
-The page in a real browser: Debian's chromium, headless, driven by chromedriver (selenium).
+The page in a real browser on a fake suite: Debian's chromium, headless, under chromedriver.
 
-It connects and follows the streams; its own FK from the URDF puts the feet where the suite's
-DH FK puts them; a bad number box is refused by the server with the field's name; it
-reconnects by itself when the dashboard restarts. Needs ``apt install chromium
-chromium-driver`` (scripts/bootstrap installs them as root); without them this test is skipped,
-with the reason, except in CI, where it fails.
+The page goes live and shows the suite's joints and the feet where the DH FK puts them (the
+3D view's model is the URDF's, read by pinocchio); a bad number box is refused by the server
+with the field's name and nothing is sent; two tabs at once each update at least 20 times a
+second; the page reconnects by itself when the dashboard restarts. Needs ``apt install
+chromium chromium-driver`` (scripts/bootstrap installs them as root); without them this test is
+skipped, with the reason, except in CI, where it fails.
 """
 
 import math
-import threading
 import time
 
-from hubo_dashboard.inputs import fk_request
-from hubo_dashboard.live import LiveState
-from hubo_dashboard.testing import browser_missing, chromium, must_skip_browser_tests, until
-from hubo_dashboard.web import DashboardServer
+from hubo_dashboard.testing import (browser_missing, chromium, fake_dashboard, FAKE_Q,
+                                    free_port, must_skip_browser_tests, type_into, until)
 from hubo_description import frames, registry
 from hubo_description.model import load_model
-from hubo_description.urdf import robot_urdf
 from hubo_kinematics.kinematics import forward_kinematics
 import numpy as np
 import pytest
 
 MODEL = load_model()
-Q = np.array([0.1, -0.05, -0.4, 0.8, -0.35, 0.05, -0.1, 0.05, 0.3, 0.6, -0.2, -0.05])
-WAIT_S = 20.0
+WAIT_S = 30.0
 
 if must_skip_browser_tests():
     pytest.skip(browser_missing(), allow_module_level=True)
 
 
-class Backend:
-    """The node's side of the server, with a fed LiveState and FK answered from the core."""
-
-    def __init__(self):
-        self.live, self.sent = LiveState(), []
-
-    def update(self, since):
-        return self.live.update(since)
-
-    def urdf(self):
-        return robot_urdf(MODEL)
-
-    def fk(self, payload):
-        leg, q, frame = fk_request(payload)
-        self.sent.append(q)
-        T = frames.transform_from_dh_base(forward_kinematics(leg, q), registry.FRAME_BASE_LINK)
-        return {'ok': True, 'message': 'fk', 'frame': 'base_link',
-                'position': T[:3, 3].tolist()}
-
-
-@pytest.fixture
-def backend():
-    backend, stop = Backend(), threading.Event()
-
-    def feed():
-        while not stop.is_set():
-            t = time.time()
-            backend.live.joint_state(t, MODEL.joint_names, Q)
-            backend.live.sample('torques', t, MODEL.joint_names, np.sin(t + np.arange(12)))
-            stop.wait(0.01)
-    feeder = threading.Thread(target=feed, daemon=True)
-    feeder.start()
-    yield backend
-    stop.set()
-    feeder.join()
-
-
-@pytest.fixture
+@pytest.fixture(scope='module')
 def browser():
     with chromium() as driver:
         yield driver
 
 
-def text_of(driver, element_id, predicate=bool):
-    """Wait until the element's text satisfies ``predicate``; return it (last seen if not)."""
-    return until(lambda: driver.find_element('id', element_id).text, predicate, WAIT_S)
+@pytest.fixture(scope='module')
+def dashboard():
+    with fake_dashboard() as proc:
+        yield proc
+    assert 'Traceback' not in proc.output, proc.output
 
 
-def test_the_page_goes_live_and_draws_the_legs_from_the_urdf(backend, browser):
-    server = DashboardServer('127.0.0.1', 0, backend, update_period=0.04).start()
+def text(driver, css):
+    return driver.find_element('css selector', css).text
+
+
+def live_table(driver):
+    """Return {row label: (left, right)} of the live joints and feet table."""
+    rows = {}
+    for row in driver.find_elements('css selector', '.hubo-live tbody tr'):
+        cells = [c.text for c in row.find_elements('css selector', 'td')]
+        rows[cells[0]] = cells[1:]
+    return rows
+
+
+def open_live(driver, url):
+    driver.get(url)
+    assert until(lambda: text(driver, '.hubo-status'), lambda t: t == 'live', WAIT_S) == 'live'
+
+
+def test_the_page_shows_the_joints_and_the_feet_of_the_suite(dashboard, browser):
+    open_live(browser, dashboard.url)
+    rows = until(lambda: live_table(browser), lambda r: r.get('hip_yaw [deg]', [''])[0], WAIT_S)
+    for k, leg in enumerate(registry.LEGS):
+        model = MODEL.leg(leg)
+        q = np.asarray(FAKE_Q[6 * k:6 * k + 6])
+        for j, name in enumerate(model.joint_names):
+            shown = rows[name.removeprefix(model.prefix) + ' [deg]'][k]
+            assert float(shown) == pytest.approx(math.degrees(q[j]), abs=0.006), name
+        T = frames.transform_from_dh_base(forward_kinematics(leg, q), registry.FRAME_BASE_LINK)
+        feet = [float(rows[f'foot {axis} [m] (base_link)'][k]) for axis in 'xyz']
+        np.testing.assert_allclose(feet, T[:3, 3], atol=6e-5)
+    # The figures draw the streams.
+    lengths = until(lambda: browser.execute_script(
+        "return document.querySelector('.hubo-torques').data.map(t => t.x.length)"),
+        lambda n: len(n) == 12 and min(n) > 20, WAIT_S)
+    assert len(lengths) == 12 and min(lengths) > 20
+
+
+def test_a_bad_box_is_refused_and_a_good_one_sends_radians(dashboard, browser):
+    open_live(browser, dashboard.url)
+    browser.find_element('css selector', '.hubo-fk-left').click()
+    first = until(lambda: text(browser, '.hubo-fk-message'), lambda t: '#' in t, WAIT_S)
+    sent = int(first.split('#')[1])
+    type_into(browser, 'fk-left-0', 'abc')
+    browser.find_element('css selector', '.hubo-fk-left').click()
+    message = until(lambda: browser.find_element('css selector', '.hubo-fk-message'),
+                    lambda e: 'not a number' in e.text, WAIT_S)
+    assert message.text == "joint 1: 'abc' is not a number"
+    assert 'error' in message.get_attribute('class')
+    type_into(browser, 'fk-left-0', '90')
+    type_into(browser, 'fk-left-3', '40')
+    browser.find_element('css selector', '.hubo-fk-left').click()
+    assert until(lambda: text(browser, '.hubo-fk-message'), lambda t: t != message.text,
+                 WAIT_S) == f'fake fk #{sent + 1}'             # the refused click sent nothing
+    q = np.radians([90.0, 0.0, 0.0, 40.0, -30.0, 0.0])
+    T = frames.transform_from_dh_base(forward_kinematics('left', q), registry.FRAME_BASE_LINK)
+    shown = [float(browser.find_element('id', f'fk-{axis}').get_attribute('value'))
+             for axis in 'xyz']
+    np.testing.assert_allclose(shown, T[:3, 3], atol=1e-6)
+    # A failing service reads as its error; the other panels say what was sent.
+    browser.find_element('css selector', '.hubo-ik-solve').click()
+    assert 'solver exploded' in until(lambda: text(browser, '.hubo-ik-message'), bool, WAIT_S)
+    type_into(browser, 'play-speed', 'fast')
+    browser.find_element('css selector', '.hubo-play-walk').click()
+    assert until(lambda: text(browser, '.hubo-play-message'), bool,
+                 WAIT_S) == "speed: 'fast' is not a number"
+
+
+# Two windows: each draws a 3D view and two figures in software here (bench/dashboard); three
+# on this machine's two cores overload the browser until a tab's connection times out.
+TABS = 2
+# Counts the live table's updates that reach the page: NiceGUI's "update" messages for it.
+START_COUNTING = """
+const id = document.querySelector('.hubo-live').id.slice(1);
+window.hubo_updates = 0;
+window.socket.on('update', (msg) => { if (id in msg) window.hubo_updates += 1; });
+"""
+
+
+def test_two_tabs_at_once_each_update_20_times_a_second(dashboard, browser):
+    open_live(browser, dashboard.url)
+    first = browser.current_window_handle
+    tabs = [first]
+    for _ in range(TABS - 1):
+        browser.switch_to.new_window('window')
+        open_live(browser, dashboard.url)
+        tabs.append(browser.current_window_handle)
     try:
-        browser.get(server.url)
-        assert text_of(browser, 'status', lambda t: t == 'live') == 'live'
-        for name, q in zip(MODEL.joint_names, Q):
-            shown = text_of(browser, f'live-{name}')
-            assert float(shown) == pytest.approx(math.degrees(q), abs=0.006), name
-        for k, side in enumerate(registry.LEGS):
-            T = frames.transform_from_dh_base(forward_kinematics(side, Q[6 * k:6 * k + 6]),
-                                              registry.FRAME_BASE_LINK)
-            shown = text_of(browser, f'foot-{side}')
-            xyz = [float(v) for v in shown.split(')')[0].strip('(').split(',')]
-            np.testing.assert_allclose(xyz, T[:3, 3], atol=6e-5)
+        for tab in tabs:
+            browser.switch_to.window(tab)
+            browser.execute_script(START_COUNTING)
+        start = time.monotonic()
+        time.sleep(3.0)
+        counts = []
+        for tab in tabs:
+            browser.switch_to.window(tab)
+            counts.append(browser.execute_script('return window.hubo_updates'))
+        seconds = time.monotonic() - start
+        assert min(counts) >= 20 * 3.0, (counts, seconds)     # each of them, the same 3 s
     finally:
-        server.stop()
+        for tab in tabs[1:]:
+            browser.switch_to.window(tab)
+            browser.close()
+        browser.switch_to.window(first)
 
 
-def test_a_bad_box_is_refused_and_a_good_one_sends_radians(backend, browser):
-    server = DashboardServer('127.0.0.1', 0, backend, update_period=0.04).start()
-    try:
-        browser.get(server.url)
-        text_of(browser, 'status', lambda t: t == 'live')
-        box = browser.find_element('id', 'fk-left-0')
-        box.clear()
-        box.send_keys('abc')
-        browser.find_element('id', 'fk-left').click()
-        assert text_of(browser, 'fk-message') == "joint 1: 'abc' is not a number"
-        assert backend.sent == []                            # nothing sent
-        box.clear()
-        box.send_keys('90')
-        browser.find_element('id', 'fk-left').click()
-        assert text_of(browser, 'fk-message', lambda t: t == 'fk') == 'fk'
-        assert backend.sent[0][0] == pytest.approx(math.pi / 2)
-        T = frames.transform_from_dh_base(forward_kinematics('left', backend.sent[0]),
-                                          registry.FRAME_BASE_LINK)
-        shown = [float(browser.find_element('id', f'fk-{axis}').get_attribute('value'))
-                 for axis in 'xyz']
-        np.testing.assert_allclose(shown, T[:3, 3], atol=1e-6)
-    finally:
-        server.stop()
-
-
-def test_the_page_reconnects_when_the_dashboard_restarts(backend, browser):
-    server = DashboardServer('127.0.0.1', 0, backend, update_period=0.04).start()
-    port = server.server_address[1]
-    browser.get(server.url)
-    assert text_of(browser, 'status', lambda t: t == 'live') == 'live'
-    server.stop()
-    assert text_of(browser, 'status', lambda t: t != 'live') == 'reconnecting...'
-    server = DashboardServer('127.0.0.1', port, backend, update_period=0.04).start()
-    try:
-        assert text_of(browser, 'status', lambda t: t == 'live') == 'live'
-    finally:
-        server.stop()
+def test_the_page_reconnects_when_the_dashboard_restarts(browser):
+    port = free_port()
+    with fake_dashboard(port) as first:
+        open_live(browser, first.url)
+        client = browser.execute_script('return window.clientId')
+        first.kill()
+        assert until(lambda: browser.execute_script(
+            "return document.getElementById('popup').ariaHidden"), lambda v: v == 'false',
+            WAIT_S) == 'false'                                # "connection lost"
+        time.sleep(1.0)
+    with fake_dashboard(port) as second:
+        assert until(lambda: browser.execute_script('return window.clientId'),
+                     lambda c: c and c != client, WAIT_S) != client   # the page reloaded
+        assert until(lambda: text(browser, '.hubo-status'), lambda t: t == 'live',
+                     WAIT_S) == 'live'
+        assert second.poll() is None

@@ -78,30 +78,30 @@ def test_a_missing_service_is_a_clear_answer(dashboard):
     assert '/hubo/play_motion is not available' in body['message']
 
 
-def test_the_event_stream_carries_the_joint_states(dashboard):
+def live(url):
+    with urllib.request.urlopen(url + 'api/live', timeout=5) as reply:
+        return json.loads(reply.read())
+
+
+def test_the_page_gets_the_streams_the_node_subscribes(dashboard):
     names = list(MODEL.joint_names)
     with client_node('dashboard_test_publisher') as (node, executor):
         pub = node.create_publisher(JointState, registry.JOINT_STATES, STREAM_QOS)
         torques = node.create_publisher(JointState, registry.JOINT_TORQUES, STREAM_QOS)
         assert wait_for(lambda: pub.get_subscription_count() > 0, 20.0,
                         spin=lambda: executor.spin_once(timeout_sec=0.05))
-        updates = []
-        with urllib.request.urlopen(dashboard + 'events', timeout=10) as stream:
-            start = time.monotonic()
-            for k, line in enumerate(stream):
-                stamp = time.time()
-                msg = JointState(name=names, position=[0.01 * j for j in range(12)],
-                                 effort=[float(j) for j in range(12)])
-                msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(time.time_ns(), 10 ** 9)
-                pub.publish(msg)
-                torques.publish(msg)
-                if line.startswith(b'data: '):
-                    updates.append((stamp, json.loads(line[6:])))
-                if time.monotonic() - start > 2.0:
-                    break
-    joints = [u['joints'] for _, u in updates if u['joints']['names']]
-    assert joints and joints[-1]['names'] == names
-    assert joints[-1]['positions'] == pytest.approx([0.01 * j for j in range(12)])
-    torque_values = [v for _, u in updates for v in u['torques']['values']]
-    assert torque_values and torque_values[-1] == [float(j) for j in range(12)]
-    assert len(updates) >= 20 * 1.5            # >= 20 updates a second (over the last 1.5 s+)
+        start = time.monotonic()
+        while time.monotonic() - start < 2.0:               # 2 s at 200 Hz
+            msg = JointState(name=names, position=[0.01 * j for j in range(12)],
+                             effort=[float(j) for j in range(12)])
+            msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(time.time_ns(), 10 ** 9)
+            pub.publish(msg)
+            torques.publish(msg)
+            time.sleep(0.005)
+    seen = live(dashboard)
+    assert seen['joints']['names'] == names and seen['joints_age'] < 5.0
+    assert seen['joints']['positions'] == pytest.approx([0.01 * j for j in range(12)])
+    t, values = seen['torques']['t'], seen['torques']['values']
+    assert values and values[-1] == [float(j) for j in range(12)]
+    # Read at most 50 a second (the rate gate before the reader): about 100 of the 400 sent.
+    assert 20 <= len(t) <= 2.0 * 50 + 2 and min(b - a for a, b in zip(t, t[1:])) >= 0.02 - 1e-6
