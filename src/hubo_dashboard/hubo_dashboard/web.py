@@ -33,6 +33,10 @@ from .page import DashboardPage
 POST_ROUTES = ('fk', 'ik', 'play', 'disturb')
 MAX_BODY = 16384                        # [bytes] of a request body: the panels send < 1 kB
 START_TIMEOUT_S = 30.0
+# A tab whose browser stalls (a busy machine drawing in software) keeps its page this long and
+# reconnects to it; NiceGUI's default of 3 s made such a tab reload. It also sets the socket's
+# ping interval (0.8 of it) and timeout (0.4 of it).
+RECONNECT_TIMEOUT_S = 10.0
 
 
 def _api(app, backend, calls):
@@ -92,7 +96,7 @@ class DashboardServer:
         ui.run_with(app, root=lambda: DashboardPage(backend, calls, periods, window_s,
                                                     points_per_s),
                     title='HUBO FX-1 dashboard', show_welcome_message=False,
-                    reconnect_timeout=3.0)
+                    reconnect_timeout=RECONNECT_TIMEOUT_S)
         # Compressing a few hundred bytes 25 times a second per tab costs more than it saves
         # on loopback.
         self._server = uvicorn.Server(uvicorn.Config(app, log_level='warning', ws='wsproto',
