@@ -29,8 +29,13 @@ PLAY_ATTEMPTS = 5
 class Conductor:
     """The entry script's own small ROS node: readiness checks and /hubo/play_motion calls."""
 
-    def __init__(self, keys, record):
-        """Join the ROS graph to watch the nodes of ``keys`` (and the recorder if ``record``)."""
+    def __init__(self, keys, record, page_url=None):
+        """
+        Join the ROS graph to watch the nodes of ``keys`` (and the recorder if ``record``).
+
+        ``page_url``: the dashboard's page, up once it answers (its node is in the graph
+        before its web server listens).
+        """
         rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
         self.node = rclpy.create_node(NODE_NAME)
         self.executor = SingleThreadedExecutor()
@@ -50,6 +55,7 @@ class Conductor:
         # the recorder receives each stream (its DDS discovery of each publisher is done).
         self.recorded_streams = [t for k in keys for t in NODES[k].streams] \
             if record and 'trajectory' in keys else []
+        self.page_url, self.page_up = page_url, page_url is None
         self.motion_pub = self.node.create_publisher(String, registry.BRINGUP_MOTION, QoSProfile(
             depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL))
         if record:
@@ -75,6 +81,11 @@ class Conductor:
                     if not self.recorder_counts.get(t)]
         if self.play_client is not None and not self.play_client.service_is_ready():
             missing.append(f'{registry.PLAY_MOTION} (client)')
+        if not self.page_up:
+            from hubo_dashboard.settings import page_answers
+            self.page_up = page_answers(self.page_url)
+            if not self.page_up:
+                missing.append(f'dashboard page {self.page_url}')
         return missing
 
     def request(self, motion, loop, speed):

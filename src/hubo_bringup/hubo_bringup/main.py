@@ -316,7 +316,9 @@ def run(args):
     sup = make_supervisor(args, suite, restarted)
     # rclpy comes in only once the options are good and this process's DDS settings applied.
     from .conductor import Conductor
-    conductor = Conductor(suite.keys, suite.bag is not None)
+    page = dashboard_url(suite.params_file) if args.dashboard else None
+    conductor = Conductor(suite.keys, suite.bag is not None,
+                          None if page is None or page.endswith(':0/') else page)
     t0 = time.monotonic()
     sup.start()
     try:

@@ -30,3 +30,14 @@ def page_url(values=None):
     """Return the page's address for parameter ``values`` (missing ones: the defaults)."""
     values = {**defaults(SPECS), **(values or {})}
     return f'http://{values["host"]}:{values["port"]}/'
+
+
+def page_answers(url, timeout=0.5):
+    """Tell whether ``url`` answers HTTP 200 now (a refused connection returns at once)."""
+    import urllib.error
+    import urllib.request
+    try:
+        with urllib.request.urlopen(url, timeout=timeout) as reply:
+            return reply.status == 200
+    except (OSError, urllib.error.HTTPError):
+        return False

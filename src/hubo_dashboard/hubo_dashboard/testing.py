@@ -25,6 +25,8 @@ import time
 import urllib.error
 import urllib.request
 
+from .settings import page_answers
+
 BROWSER = shutil.which('chromium') or shutil.which('chromium-browser')
 DRIVER = shutil.which('chromedriver')
 
@@ -53,15 +55,6 @@ def post_json(url, body, timeout=30.0):
             return reply.status, json.loads(reply.read())
     except urllib.error.HTTPError as exc:
         return exc.code, json.loads(exc.read())
-
-
-def page_answers(url):
-    """Tell whether ``url`` answers 200 now."""
-    try:
-        with urllib.request.urlopen(url, timeout=2) as reply:
-            return reply.status == 200
-    except (OSError, urllib.error.HTTPError):
-        return False
 
 
 @contextlib.contextmanager
