@@ -82,12 +82,18 @@ OPEN_LOOP = PDGains(kp=0.0, kd=0.0, kff=1.0)
 """No control: u = r (the uncontrolled, position-commanded joint)."""
 
 
+# wc^2 (1 - 2 wc tau) against the plant's stiffness: a design at wc = w_n (the least-effort
+# critically damped one, Kp = 0) computes to 496.3999999999999 < 496.4 and is no refusal.
+STIFFNESS_REL_TOL = 1e-12
+
+
 def design_pd(plant, wc, tau=0.0, feedforward='inverse'):
     """
     Closed-form PD gains for a critically damped loop (double pole at -wc) on ``plant``.
 
     ``wc`` [rad/s] closed-loop natural frequency, ``tau`` [s] derivative filter time constant.
-    Raises :class:`DesignError` with a reason when the loop would be unstable or a gain negative.
+    Raises :class:`DesignError` with a reason when the loop would be unstable or a gain negative;
+    ``wc`` = w_n (Kp = 0) is accepted within a relative :data:`STIFFNESS_REL_TOL` of the stiffness.
 
     >>> from hubo_vibration.plant import AxisPlant
     >>> g = design_pd(AxisPlant(num=469.4, den=496.4), wc=30.0)
@@ -106,13 +112,14 @@ def design_pd(plant, wc, tau=0.0, feedforward='inverse'):
             f'derivative filter too slow: tau = {tau:g} s must be < 1/(2 wc) = {0.5 / wc:g} s '
             'for a stable, real third pole (keep tau well below 1/wc)')
     stiffness = wc * wc * (1.0 - 2.0 * wc * tau)
-    if stiffness < plant.den:
+    if stiffness < plant.den * (1.0 - STIFFNESS_REL_TOL):
         w_min = closed_loop_frequency_min(plant, tau)
         raise DesignError(
-            f'closed-loop frequency {wc:g} rad/s too low for a non-negative Kp: the plant is '
-            f'already stiffer (w_n = {plant.natural_frequency:.4g} rad/s); need wc >= '
-            f'{w_min:.6g} rad/s with tau = {tau:g} s')
-    gains = PDGains(kp=(stiffness - plant.den) / plant.num,
+            f'closed-loop frequency {wc!r} rad/s too low for a non-negative Kp: the plant is '
+            f'already stiffer (w_n = {plant.natural_frequency!r} rad/s); need wc >= '
+            f'{w_min!r} rad/s with tau = {tau:g} s (w_n itself is accepted within a relative '
+            f'{STIFFNESS_REL_TOL:g}: Kp = 0)')
+    gains = PDGains(kp=max(0.0, (stiffness - plant.den) / plant.num),
                     kd=2.0 * wc * (1.0 - wc * tau) ** 2 / plant.num,
                     kff=plant.den / plant.num if feedforward == 'inverse' else 1.0,
                     tau=float(tau), wc=float(wc))

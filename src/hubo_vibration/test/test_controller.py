@@ -144,3 +144,16 @@ def test_minimum_frequency():
     with pytest.raises(DesignError):
         design_pd(roll, w * (1 - 1e-9), 0.002)
     assert closed_loop_frequency_min(AxisPlant(num=1.0, den=1e6), 0.002) == math.inf
+
+
+def test_wc_at_the_natural_frequency_is_the_least_effort_design():
+    """wc = w_n: Kp = 0, Kd = 2 w_n / num, a double pole at -w_n (issue 15)."""
+    roll = PLANTS['roll']
+    w_n = roll.natural_frequency
+    assert w_n * w_n < roll.den                      # 496.3999999999999: rounding, not a refusal
+    gains = design_pd(roll, w_n)
+    assert gains.kp == 0.0
+    assert gains.kd == pytest.approx(2.0 * w_n / roll.num, rel=1e-15)
+    np.testing.assert_allclose(closed_loop_poles(roll, gains), [-w_n, -w_n], rtol=1e-6)
+    with pytest.raises(DesignError, match=r'need wc >= 22\.2800\d+ rad/s .*accepted within'):
+        design_pd(roll, 22.28)                      # w_n rounded down: below it, refused
