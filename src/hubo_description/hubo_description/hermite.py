@@ -3,9 +3,11 @@ Joint-space interpolation in the probabilists' Hermite basis (report section D).
 
 The report writes a joint trajectory as ``theta(t) = sum_k a_k H_k(x)`` with the probabilists'
 Hermite polynomials ``H_0 = 1, H_1 = x, H_2 = x^2 - 1, H_3 = x^3 - 3x`` (and, for the optional
-quintic, ``H_4 = x^4 - 6x^2 + 3, H_5 = x^5 - 10x^3 + 15x``). The report leaves the argument open;
-here it is the **normalised time** ``x = t / t_f`` in [0, 1], ``t`` [s] measured from the start of
-the segment and ``t_f`` [s] its duration. The coefficients ``a_k`` solve the boundary conditions
+quintic, ``H_4 = x^4 - 6x^2 + 3, H_5 = x^5 - 10x^3 + 15x``). The report writes ``H_k(t)``, with
+time itself as the argument; here it is the **normalised time** ``x = t / t_f`` in [0, 1], ``t``
+[s] measured from the start of the segment and ``t_f`` [s] its duration. Both span the cubics of
+a segment, so the trajectory is the same; only the coefficients ``a_k`` differ (and are better
+conditioned for segments of any length). The coefficients ``a_k`` solve the boundary conditions
 
 * cubic (the report's, default): theta(0) = theta_0, theta(t_f) = theta_f and the end velocities
   (zero in the report: ``theta'(0) = theta'(t_f) = 0``);
