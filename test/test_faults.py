@@ -51,7 +51,7 @@ def test_sigkill_a_node_then_sigint_the_suite(tmp_path):
                                     if t > t_kill + 1.0) > 100, 30.0, period=0.25), run.text
         children = psutil.Process(run.proc.pid).children(recursive=True)
         assert len(children) >= 5
-        t_int = time.monotonic()
+        t_int, t_sigint = time.monotonic(), time.time()
         run.proc.send_signal(signal.SIGINT)
         code = run.wait(timeout=30.0)
         took = time.monotonic() - t_int
@@ -75,8 +75,12 @@ def test_sigkill_a_node_then_sigint_the_suite(tmp_path):
     assert len(before) > 20 and len(after) > 100, (len(before), len(after))
     gap = max(b - a for a, b in zip(torque_times[:-1], torque_times[1:]))
     assert gap < 10.0
-    js = [t * 1e-9 for _, t, _ in read_messages(bag, topics={registry.JOINT_STATES})]
-    assert max(b - a for a, b in zip(js[:-1], js[1:])) < 0.5   # the stream never stopped
+    # The stream never stopped while the dynamics node was killed and restarted (up to the
+    # SIGINT: the shutdown that follows stops the nodes one after the other).
+    js = [t * 1e-9 for _, t, _ in read_messages(bag, topics={registry.JOINT_STATES})
+          if t * 1e-9 < t_sigint]
+    gaps = [(b - a, round(a - t_kill, 3)) for a, b in zip(js[:-1], js[1:])]
+    assert max(gaps)[0] < 0.5, f'largest gap, and where it starts after the kill [s]: {max(gaps)}'
 
 
 def test_single_process_suite_records_the_same_topics(tmp_path):

@@ -147,7 +147,7 @@ def test_minimum_frequency():
 
 
 def test_wc_at_the_natural_frequency_is_the_least_effort_design():
-    """wc = w_n: Kp = 0, Kd = 2 w_n / num, a double pole at -w_n (issue 15)."""
+    """At wc = w_n: Kp = 0, Kd = 2 w_n / num, a double pole at -w_n (issue 15)."""
     roll = PLANTS['roll']
     w_n = roll.natural_frequency
     assert w_n * w_n < roll.den                      # 496.3999999999999: rounding, not a refusal
