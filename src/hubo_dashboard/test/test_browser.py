@@ -107,8 +107,8 @@ def test_a_bad_box_is_refused_and_a_good_one_sends_radians(dashboard, browser):
                  WAIT_S) == "speed: 'fast' is not a number"
 
 
-# Two windows: each draws a 3D view and two figures in software here (bench/dashboard); three
-# on this machine's two cores overload the browser until a tab's connection times out.
+# Two windows: three pages drawing in software on this machine's two cores overload the
+# browser until a tab's connection times out (bench/dashboard measures what a page costs).
 TABS = 2
 # Counts the live table's updates that reach the page: NiceGUI's "update" messages for it.
 START_COUNTING = """
@@ -118,7 +118,23 @@ window.socket.on('update', (msg) => { if (id in msg) window.hubo_updates += 1; }
 """
 
 
-def test_two_tabs_at_once_each_update_20_times_a_second(dashboard, browser):
+@pytest.fixture(scope='module')
+def light_dashboard():
+    """Serve the fake suite's page drawing the 3D view and the figures once a second."""
+    with fake_dashboard(args=['--rates', '25', '1', '1']) as proc:
+        yield proc
+    assert 'Traceback' not in proc.output, proc.output
+
+
+def test_two_tabs_at_once_each_update_20_times_a_second(light_dashboard, browser):
+    """
+    The server feeds each of two tabs at the update rate (the live table, 25 a second).
+
+    The tabs draw little here: two windows drawing at the default rates in software, beside the
+    rest of a CI run on two cores, starved one window's page of CPU (0 updates read in 4.6 s).
+    What drawing costs a browser is bench/dashboard's to measure.
+    """
+    dashboard = light_dashboard
     open_live(browser, dashboard.url)
     first = browser.current_window_handle
     tabs = [first]
