@@ -337,11 +337,11 @@ class DashboardPage:
             angles = dict(zip(joints['names'], joints['positions']))
             feet = {}
             if self.view is not None:
-                q = self.view.configuration(joints['names'], joints['positions'])
+                motions, feet = self.view.pose(
+                    self.view.configuration(joints['names'], joints['positions']))
                 with self._one_scene_message():
-                    for group, rotation in zip(self.scene_motions, self.view.motions(q)):
+                    for group, rotation in zip(self.scene_motions, motions):
                         group.rotate_R(rotation.tolist())
-                feet = self.view.feet(q)
             self.live.rows = self._live_rows(angles, feet)
             self.live.update()
 

@@ -99,11 +99,19 @@ class RobotView:
                 q[k] = x
         return q
 
+    def pose(self, q):
+        """Return ``(motions(q), feet(q))`` from one forward kinematics pass (the page's tick)."""
+        pin.forwardKinematics(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        motions = [(self.model.jointPlacements[j].actInv(self.data.liMi[j])).rotation
+                   for j in range(1, self.model.njoints)]
+        feet = {leg: self.data.oMf[frame].translation.copy()
+                for leg, frame in self.soles.items()}
+        return motions, feet
+
     def motions(self, q):
         """Return each body's joint motion for ``q``: 3x3 rotations in its origin's frame."""
-        pin.forwardKinematics(self.model, self.data, q)
-        return [(self.model.jointPlacements[j].actInv(self.data.liMi[j])).rotation
-                for j in range(1, self.model.njoints)]
+        return self.pose(q)[0]
 
     def standing_height(self):
         """Return the height [m] of base_link over the ground with straight legs (q = 0)."""
@@ -111,6 +119,4 @@ class RobotView:
 
     def feet(self, q):
         """Return ``{leg: sole position (3,) [m] in base_link}`` for ``q``."""
-        pin.framesForwardKinematics(self.model, self.data, q)
-        return {leg: self.data.oMf[frame].translation.copy()
-                for leg, frame in self.soles.items()}
+        return self.pose(q)[1]
