@@ -2,11 +2,11 @@
 
 import json
 import time
-import urllib.error
 import urllib.request
 
 from hubo_common.ros import STREAM_QOS
 from hubo_common.testing import client_node, node_process, wait_for
+from hubo_dashboard.settings import page_answers
 from hubo_dashboard.testing import free_port, post_json
 from hubo_description import frames, registry
 from hubo_description.model import load_model
@@ -19,14 +19,6 @@ from sensor_msgs.msg import JointState
 MODEL = load_model()
 
 
-def page_up(url):
-    try:
-        with urllib.request.urlopen(url + 'api/urdf', timeout=2) as reply:
-            return reply.status == 200
-    except (OSError, urllib.error.HTTPError):
-        return False
-
-
 @pytest.fixture(scope='module')
 def dashboard():
     port = free_port()
@@ -34,7 +26,8 @@ def dashboard():
     with node_process('hubo_kinematics.node') as kinematics, \
             node_process('hubo_dashboard.node', ros_args=['-p', f'port:={port}']) as node:
         # Up: the page answers and has the URDF the kinematics node latched.
-        assert wait_for(lambda: page_up(url), 40.0, period=0.2), 'dashboard did not come up'
+        assert wait_for(lambda: page_answers(url + 'api/urdf', timeout=2.0), 40.0,
+                        period=0.2), 'dashboard did not come up'
         yield url
         assert node.poll() is None and kinematics.poll() is None
     assert 'Traceback' not in node.output, node.output
