@@ -16,8 +16,8 @@ import time
 
 from hubo_bringup.suite import default_params_file
 from hubo_bringup.testing import EntryScriptRun
-from hubo_dashboard.testing import (browser_missing, chromium, free_port,
-                                    must_skip_browser_tests, type_into, until)
+from hubo_dashboard.testing import (browser_missing, chromium, figure_points, free_port,
+                                    live_table, must_skip_browser_tests, type_into, until)
 from hubo_description import frames, registry
 from hubo_description.model import load_model
 from hubo_kinematics.kinematics import forward_kinematics
@@ -30,6 +30,7 @@ ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / 'out' / 'dashboard'
 DOMAIN_DASHBOARD = 37
 MODEL = load_model()
+TORQUE_PANELS = (0, 1)     # the figure's plots of the left and right leg torques
 
 if must_skip_browser_tests():
     pytest.skip(browser_missing(), allow_module_level=True)
@@ -78,11 +79,7 @@ def click(driver, css):
 
 def live_knee(driver):
     """The left knee's angle shown in the live table [deg] (text)."""
-    for row in driver.find_elements('css selector', '.hubo-live tbody tr'):
-        cells = [c.text for c in row.find_elements('css selector', 'td')]
-        if cells and cells[0] == 'knee_pitch [deg]':
-            return cells[1]
-    return ''
+    return live_table(driver).get('knee_pitch [deg]', [''])[0]
 
 
 def test_the_dashboard_drives_the_suite(suite, browser):
@@ -134,8 +131,7 @@ def test_the_dashboard_drives_the_suite(suite, browser):
     assert until(lambda: text(browser, '.hubo-play-message'), lambda t: 'playing walk' in t)
     first = until(lambda: live_knee(browser), bool)
     assert until(lambda: live_knee(browser), lambda t: t != first) != first
-    points = "return document.querySelector('.hubo-torques').data.map(t => t.x.length)"
-    lengths = until(lambda: browser.execute_script(points), lambda n: n and min(n) > 20)
+    lengths = until(lambda: figure_points(browser, TORQUE_PANELS), lambda n: n and min(n) > 20)
     assert len(lengths) == 12 and min(lengths) > 20
     time.sleep(2.0)                                  # a few seconds of the figures
     browser.save_screenshot(str(OUT / 'walk.png'))

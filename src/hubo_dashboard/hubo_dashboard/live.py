@@ -5,7 +5,7 @@ Pure Python, no ROS. The node feeds every message of ``/joint_states``, ``/hubo/
 and the two vibration streams into one :class:`LiveState` (from the executor thread); each
 browser tab's event stream asks it, from its own server thread, for what is new since the
 last update it sent (:meth:`LiveState.update`). The windows keep at most ``rate_hz`` points per
-second of the last ``window_s`` seconds, so a 1 kHz stream costs a tab 50 points a second, not
+second of the last ``window_s`` seconds, so a 1 kHz stream costs a tab 25 points a second, not
 1,000: the page never falls behind the suite however fast it streams.
 """
 
@@ -14,7 +14,7 @@ import threading
 import time
 
 
-POINTS_PER_S = 50.0        # [Hz] of the windows: what a figure can show of a 1 kHz stream
+POINTS_PER_S = 25.0        # [Hz] of the windows: what a figure redrawn 20 times a second shows
 
 
 class RateGate:

@@ -51,7 +51,10 @@ class DashboardNode(Node):
         p = NodeParameters(self, SPECS).values
         self.live, self._urdf = LiveState(p['window']), None
         for topic, stream in STREAMS.items():
-            self.create_subscription(JointState, topic, self._stream_callback(stream),
+            # Joint states: read twice as often as the table shows one, so each tick has a new
+            # one; the figures' streams: as often as their windows keep a point.
+            rate = 2.0 * p['update_rate'] if stream == 'joints' else POINTS_PER_S
+            self.create_subscription(JointState, topic, self._stream_callback(stream, rate),
                                      DISPLAY_QOS, raw=True)
         self.create_subscription(String, registry.ROBOT_DESCRIPTION, self._on_description,
                                  DESCRIPTION_QOS)
@@ -70,8 +73,8 @@ class DashboardNode(Node):
             raise RuntimeError(f'cannot serve on {p["host"]}:{p["port"]}: {exc}') from None
         self.get_logger().info(f'dashboard at {self.server.url}')
 
-    def _stream_callback(self, stream):
-        gate, read = RateGate(POINTS_PER_S), JointStateReader()
+    def _stream_callback(self, stream, rate_hz):
+        gate, read = RateGate(rate_hz), JointStateReader()
 
         def callback(raw):
             # Only what the page can show is read: the stamp decides, before the message.

@@ -8,14 +8,16 @@ until the answer, so they run in NiceGUI's I/O threads, never on its event loop)
 is sent as typed: ``calls`` validates it on the server (:mod:`hubo_dashboard.inputs`).
 
 What NiceGUI gives and this module does not write: the server and its websocket, a tab's
-reconnection (and reload after a dashboard restart), the Quasar widgets, the plotly figures
-(extended with only the new points each update, the window kept by plotly's ``maxPoints``) and
+reconnection (and reload after a dashboard restart), the Quasar widgets, the ECharts figure
+(the torques of both legs and the hip vibration, redrawn from the window at each update) and
 the three.js scene (the bodies of :class:`~hubo_dashboard.view.RobotView` as nested groups).
 Test hooks: each text box's ``<input>`` has an ``id`` (Quasar's ``for``), other elements a
 ``hubo-*`` class.
 """
 
+import collections
 import contextlib
+import html
 import math
 
 from hubo_description import registry
@@ -23,11 +25,14 @@ from hubo_description.model import load_model
 from nicegui import run, ui
 
 from .inputs import InputError
+from .settings import STAMP_ROW
 
 LEG_COLORS = {'left': '#1f77b4', 'right': '#d62728', '': '#777777'}
 TRACE_COLORS = ('#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b')
-FULL_FIGURE_PERIOD_S = 2.0    # [s] between whole-figure updates (in between: new points only)
 LIVE_AFTER_S = 2.0            # a joint state younger than this: the suite is streaming
+# [px] of the 3D view: a browser drawing WebGL in software (no GPU) pays per pixel, and at
+# 340 x 440 here it drew 10 frames a second beside the suite, at 240 x 320 22 (bench/dashboard).
+VIEW_SIZE = (240, 320)
 FK_START_DEG = (0.0, 0.0, 0.0, 30.0, -30.0, 0.0)
 FRAMES = {registry.FRAME_BASE_LINK: registry.FRAME_BASE_LINK,
           registry.FRAME_DH_BASE: registry.FRAME_DH_BASE}
@@ -55,83 +60,93 @@ def _say(label, reply):
 
 class LiveFigure:
     """
-    A plotly figure of stream columns side by side in ``panels``, extended with each update.
+    One ECharts figure of stream columns in plots side by side, redrawn whole at each update.
 
-    A trace is ``(stream, column index, label, dash, panel)``. The figure keeps the last
-    ``max_points`` points of each trace. Updates send only the new points (plotly's
-    ``extendTraces``), and every ``full_every``-th update sends the whole figure: plotly loads
-    after the page, and a call that came before it is lost, so a new tab's figure is whole after
-    its first full update (the library's ``update`` waits for plotly; its method calls do not).
+    ``panels``: ``(title, unit)`` of each plot. A trace is ``(stream, column index, label,
+    dash, panel)``. The figure keeps the last ``window_s`` [s] of each stream it draws as one
+    dataset (rows ``[t, column 0, ...]``, t [s] from the tab's first sample), and each update
+    sends the datasets whole, so a new tab, or one that missed an update, is right at its
+    next one. One figure, not one per plot: a browser's cost of a redraw is mostly the same
+    for one plot as for three (canvas, no animation; bench/dashboard).
     """
 
-    def __init__(self, name, panels, unit, max_points, full_every):
-        """Make the figure (class ``hubo-<name>``) with one plot per title of ``panels``."""
-        self.panels, self.unit, self.max_points = tuple(panels), unit, int(max_points)
-        self.full_every, self.count = max(1, int(full_every)), 0
-        self.traces, self.t0 = (), None
-        self.figure = self._figure(())
-        self.plot = ui.plotly(self.figure).classes(f'hubo-{name} w-full')
+    def __init__(self, name, panels, window_s):
+        """Make the figure (class ``hubo-<name>``) with one plot per ``(title, unit)``."""
+        self.panels, self.window_s = tuple(panels), float(window_s)
+        self.traces, self.streams, self.rows, self.t0 = (), (), {}, None
+        self.chart = ui.echart(self._options(())).classes(f'hubo-{name} w-full h-72')
 
-    def _figure(self, traces):
-        n, gap = len(self.panels), 0.06
-        width = (1.0 - gap * (n - 1)) / n
-        data = [{'type': 'scatter', 'mode': 'lines', 'x': [], 'y': [], 'name': label,
-                 'legendgroup': label, 'showlegend': panel == 0,
-                 'xaxis': f'x{panel + 1}', 'yaxis': f'y{panel + 1}',
-                 'line': {'color': TRACE_COLORS[k % len(TRACE_COLORS)], 'width': 1.5,
-                          'dash': dash}}
-                for k, (_, _, label, dash, panel) in enumerate(traces)]
-        layout = {'height': 280, 'margin': {'l': 50, 'r': 10, 't': 30, 'b': 40},
-                  'hovermode': False,
-                  'legend': {'font': {'size': 10}, 'orientation': 'h', 'y': -0.3},
-                  'annotations': []}
-        for k, title in enumerate(self.panels):
-            x0 = k * (width + gap)
-            layout[f'xaxis{k + 1}'] = {'domain': [x0, x0 + width], 'anchor': f'y{k + 1}',
-                                       'title': {'text': 't [s]'}}
-            layout[f'yaxis{k + 1}'] = {'anchor': f'x{k + 1}', 'title': {'text': self.unit}}
-            layout['annotations'].append({'text': title, 'showarrow': False, 'x': x0 + width / 2,
-                                          'y': 1.08, 'xref': 'paper', 'yref': 'paper'})
-        return {'data': data, 'layout': layout, 'config': {'displayModeBar': False}}
+    def _options(self, traces):
+        n, gap, axis = len(self.panels), 4.0, 5.0        # [% of the width]
+        width = (100.0 - 1.0 - n * axis - gap * (n - 1)) / n
+        lefts = [axis + k * (width + gap + axis) for k in range(n)]
+        return {
+            'animation': False,
+            'title': [{'text': title, 'left': f'{x + width / 2:.1f}%', 'textAlign': 'center',
+                       'textStyle': {'fontSize': 12, 'fontWeight': 'normal'}}
+                      for (title, _), x in zip(self.panels, lefts)],
+            'legend': {'bottom': 0, 'textStyle': {'fontSize': 10}, 'itemHeight': 8,
+                       'data': list(dict.fromkeys(label for _, _, label, _, _ in traces))},
+            'grid': [{'left': f'{x:.1f}%', 'width': f'{width:.1f}%', 'top': 30, 'bottom': 60}
+                     for x in lefts],
+            'xAxis': [{'type': 'value', 'gridIndex': k, 'name': 't [s]', 'nameLocation': 'middle',
+                       'nameGap': 22, 'min': 'dataMin', 'max': 'dataMax',
+                       'axisLabel': {'showMinLabel': False, 'showMaxLabel': False}}
+                      for k in range(n)],
+            'yAxis': [{'type': 'value', 'gridIndex': k, 'name': unit, 'scale': True}
+                      for k, (_, unit) in enumerate(self.panels)],
+            'dataset': [{'source': []} for _ in self.streams],
+            'series': [{'type': 'line', 'name': label, 'datasetIndex': self.streams.index(stream),
+                        'encode': {'x': 0, 'y': col + 1}, 'xAxisIndex': panel,
+                        'yAxisIndex': panel, 'showSymbol': False, 'silent': True,
+                        'color': TRACE_COLORS[k % len(TRACE_COLORS)],
+                        'lineStyle': {'width': 1.5, 'type': dash}}
+                       for k, (stream, col, label, dash, panel) in enumerate(traces)],
+        }
 
     def show(self, update, traces):
-        """Add the new points of ``traces`` in ``update`` (:meth:`LiveState.update`)."""
+        """Add the new points of ``traces`` in ``update`` (:meth:`LiveState.update`); redraw."""
         traces = tuple(traces)
         if traces != self.traces:              # first data, or other columns: start over
-            self.traces, self.figure['data'] = traces, self._figure(traces)['data']
-            self.count = 0
-        xs, ys, indices = [], [], []
-        for k, (stream, col, *_) in enumerate(traces):
+            self.traces = traces
+            self.streams = tuple(dict.fromkeys(stream for stream, *_ in traces))
+            self.rows = {stream: collections.deque() for stream in self.streams}
+            self.chart.options.clear()
+            self.chart.options.update(self._options(traces))
+            self.chart.update()
+        fresh = False
+        for stream, rows in self.rows.items():
             part = update[stream]
-            if part['t'] and col < len(part['names']):
-                if self.t0 is None:
-                    self.t0 = part['t'][0]
-                xs.append([round(t - self.t0, 3) for t in part['t']])
-                ys.append([row[col] for row in part['values']])
-                indices.append(k)
-                trace = self.figure['data'][k]
-                trace['x'] = (trace['x'] + xs[-1])[-self.max_points:]
-                trace['y'] = (trace['y'] + ys[-1])[-self.max_points:]
-        if self.count % self.full_every == 0:
-            self.plot.update()
-        elif indices:
-            self.plot.run_plot_method('extendTraces', {'x': xs, 'y': ys}, indices,
-                                      self.max_points)
-        self.count += 1
+            if not part['t']:
+                continue
+            if self.t0 is None:
+                self.t0 = part['t'][0]
+            rows.extend([round(t - self.t0, 3)] + [round(v, 4) for v in values]
+                        for t, values in zip(part['t'], part['values']))
+            while rows and rows[0][0] < rows[-1][0] - self.window_s:
+                rows.popleft()
+            fresh = True
+        if fresh:
+            # A method call, not the element's options: NiceGUI would make every number of
+            # the window an observable and send the whole element (a third of a core, 25 Hz).
+            self.chart.run_chart_method('setOption', {
+                'dataset': [{'source': list(self.rows[s])} for s in self.streams]})
 
 
 class DashboardPage:
     """One tab's page: panels that call the suite, and live boxes and figures."""
 
-    def __init__(self, backend, calls, periods, window_s, points_per_s):
+    def __init__(self, backend, calls, periods, window_s):
         """
-        Build the page; ``periods`` [s]: ``(update, view, figure)``.
+        Build the page; ``periods`` [s]: ``(update, view, figure)``; ``window_s`` [s] of history.
 
-        The live table updates every ``update``, the 3D view draws every ``view`` and the
-        figures every ``figure`` seconds (with ``points_per_s`` points a second over
-        ``window_s`` [s]). Drawing is what a tab costs its browser: in headless chromium with
-        software WebGL here a 3D frame takes about 25 ms and a redraw of both figures about
-        100 ms (bench/dashboard), so the defaults draw less often than the table updates.
+        The live table and the 3D view's pose update every ``update``, the figures every
+        ``figure`` seconds; the 3D view draws at most every ``view`` seconds (NiceGUI's scene
+        draws continuously, waiting that long after each of the browser's animation frames, so
+        it draws less often than that). What a tab costs its browser is bench/dashboard's: in
+        headless chromium drawing in software here, a redraw of the figure takes about 20 ms of
+        the page's thread, a table update about 8 ms and a 3D frame about 20 ms of the GPU
+        process.
         """
         update_period, self.view_period, figure_period = periods
         self.backend, self.calls, self.since = backend, calls, {}
@@ -150,17 +165,15 @@ class DashboardPage:
                 self._ik_panel()
             self._motion_panel()
             self._view_panel()
-        max_points = window_s * points_per_s
-        full_every = round(FULL_FIGURE_PERIOD_S / figure_period)
         with ui.row().classes('w-full items-start no-wrap'):
-            with ui.card().classes('w-3/5'):
-                ui.label('Joint torques (/hubo/joint_torques)').classes('font-bold')
-                self.torques = LiveFigure('torques', [f'{leg} leg' for leg in registry.LEGS],
-                                          'N m', max_points, full_every)
-            with ui.card().classes('w-2/5'):
-                ui.label('Swing-leg hip vibration').classes('font-bold')
-                self.vibration = LiveFigure('vibration', ['with PD (solid), without (dashed)'],
-                                            'rad', max_points, full_every)
+            with ui.card().classes('w-full'):
+                ui.label('Joint torques (/hubo/joint_torques) and swing-leg hip vibration '
+                         '(/hubo/vibration/state: solid, /hubo/vibration/open_loop: dashed)'
+                         ).classes('font-bold')
+                self.figures = LiveFigure('figures', [(f'{leg} leg torques', 'N m')
+                                                      for leg in registry.LEGS]
+                                          + [('hip vibration, with PD and without', 'rad')],
+                                          window_s)
                 self._disturbance_controls()
         ui.timer(update_period, self._tick)
         ui.timer(figure_period, self._tick_figures)
@@ -216,23 +229,20 @@ class DashboardPage:
                 self.loop = ui.checkbox('loop', value=True)
                 self.speed = _box('speed', 'play-speed', '1.0', width='w-16')
             self.play_message = _message('play')
-            # One element for the 12 angles and both feet: one update a tick, not 18.
+            # One element for the 12 angles and both feet: one update a tick, not 18. A plain
+            # HTML table: a browser redraws it for a fraction of what a Quasar table costs.
             left = self.legs[registry.LEG_LEFT]
             self.live_rows = [name.removeprefix(left.prefix) + ' [deg]'
                               for name in left.joint_names] + [
-                f'foot {axis} [m] (base_link)' for axis in 'xyz']
-            columns = [{'name': 'quantity', 'label': '', 'field': 'quantity', 'align': 'left'}] + [
-                {'name': leg, 'label': leg, 'field': leg} for leg in registry.LEGS]
-            self.live = ui.table(columns=columns, rows=self._live_rows({}, {}),
-                                 row_key='quantity').props('dense flat bordered').classes(
-                                     'hubo-live')
+                f'foot {axis} [m] (base_link)' for axis in 'xyz'] + [STAMP_ROW]
+            self.live = ui.html(self._live_table({}, {}), sanitize=False).classes('hubo-live')
 
     def _view_panel(self):
         with ui.card():
             ui.label('Both legs (/robot_description, /joint_states)').classes('font-bold')
-            self.scene = ui.scene(width=340, height=440, grid=(4, 40),
+            self.scene = ui.scene(width=VIEW_SIZE[0], height=VIEW_SIZE[1], grid=(4, 40),
                                   fps=round(1.0 / self.view_period)).classes('hubo-view')
-            self.scene.move_camera(x=2.4, y=1.4, z=1.3, look_at_z=0.65)
+            self.scene.move_camera(x=2.0, y=1.15, z=1.1, look_at_z=0.6)
 
     def _disturbance_controls(self):
         with ui.row().classes('items-center'):
@@ -309,15 +319,23 @@ class DashboardPage:
                         self.scene.sphere(0.03).move(*sole).material('#222222')
         self.scene_motions = groups
 
-    def _live_rows(self, angles, feet):
-        rows = [{'quantity': label} for label in self.live_rows]
+    def _live_table(self, angles, feet, stamp=None):
+        """Return the live table's HTML: a row per joint, foot axis and the state's stamp."""
+        cells = [[label] for label in self.live_rows]
         for leg in registry.LEGS:
             joints = self.legs[leg].joint_names
             for k, name in enumerate(joints):
-                rows[k][leg] = _fmt(math.degrees(angles[name]), 2) if name in angles else ''
+                cells[k].append(_fmt(math.degrees(angles[name]), 2) if name in angles else '')
             for k in range(3):
-                rows[len(joints) + k][leg] = _fmt(float(feet[leg][k])) if leg in feet else ''
-        return rows
+                cells[len(joints) + k].append(_fmt(float(feet[leg][k])) if leg in feet else '')
+            cells[-1].append('' if stamp is None else f'{stamp:.3f}')
+        head = ''.join(f'<th class="px-2">{html.escape(leg)}</th>' for leg in registry.LEGS)
+        body = ''.join(
+            f'<tr><td class="pr-2 whitespace-nowrap">{html.escape(row[0])}</td>' + ''.join(
+                f'<td class="px-2 text-right font-mono">{value}</td>' for value in row[1:])
+            + '</tr>' for row in cells)
+        return (f'<table class="text-sm"><thead><tr><th></th>{head}</tr></thead>'
+                f'<tbody>{body}</tbody></table>')
 
     def _one_scene_message(self):
         # The 12 rotations as one websocket message, not 12: NiceGUI's own batching of scene
@@ -342,20 +360,21 @@ class DashboardPage:
                 with self._one_scene_message():
                     for group, rotation in zip(self.scene_motions, motions):
                         group.rotate_R(rotation.tolist())
-            self.live.rows = self._live_rows(angles, feet)
-            self.live.update()
+            self.live.set_content(self._live_table(angles, feet, joints['stamp']))
 
     def _tick_figures(self):
         update, self.since = self.backend.update(self.since)
         names = update['torques']['names']
-        self.torques.show(update, [
+        torques = [
             ('torques', names.index(name), name.removeprefix(self.legs[leg].prefix), 'solid',
              panel) for panel, leg in enumerate(registry.LEGS)
-            for name in self.legs[leg].joint_names if name in names])
+            for name in self.legs[leg].joint_names if name in names]
         # By position (hip roll, hip pitch), so that a swing-leg change keeps the lines going.
-        self.vibration.show(update, [
-            (stream, k, name.removeprefix(self.legs[leg].prefix) + suffix, dash, 0)
+        vibration = [
+            (stream, k, name.removeprefix(self.legs[leg].prefix) + suffix, dash,
+             len(registry.LEGS))
             for stream, dash, suffix in (('vibration_state', 'solid', ''),
-                                         ('vibration_open_loop', 'dash', ' open loop'))
+                                         ('vibration_open_loop', 'dashed', ' open loop'))
             for k, name in enumerate(update[stream]['names'])
-            for leg in registry.LEGS if name.startswith(self.legs[leg].prefix)])
+            for leg in registry.LEGS if name.startswith(self.legs[leg].prefix)]
+        self.figures.show(update, torques + vibration)

@@ -14,16 +14,20 @@ SPECS = (
               default=8080, read_only=True),
     ParamSpec('update_rate', DOUBLE, 'updates per second of the live joint and foot table [Hz]',
               1.0, 60.0, default=25.0, read_only=True),
-    ParamSpec('view_rate', DOUBLE, 'frames per second of the 3D view [Hz]', 1.0, 60.0,
-              default=10.0, read_only=True),
+    ParamSpec('view_rate', DOUBLE, 'most frames per second the 3D view draws [Hz] (the browser '
+              'waits 1/view_rate after each of its animation frames: it draws fewer)', 1.0, 60.0,
+              default=30.0, read_only=True),
     ParamSpec('figure_rate', DOUBLE, 'redraws per second of the torque and vibration figures '
-              '[Hz]', 0.5, 60.0, default=5.0, read_only=True),
+              '[Hz]', 0.5, 60.0, default=25.0, read_only=True),
     ParamSpec('window', DOUBLE, 'seconds of torque and vibration history on the page [s]', 1.0,
               60.0, default=5.0, read_only=True),
     ParamSpec('call_timeout', DOUBLE, 'longest wait for a service answer [s]', 0.1, 60.0,
               default=10.0, read_only=True),
 )
 """The node's parameters, in declaration order."""
+
+STAMP_ROW = 'stamp [s]'
+"""The live table's row of the shown joint state's stamp: how far behind the suite a tab is."""
 
 
 def page_url(values=None):

@@ -25,7 +25,7 @@ import time
 import urllib.error
 import urllib.request
 
-from .settings import page_answers
+from .settings import page_answers, STAMP_ROW
 
 BROWSER = shutil.which('chromium') or shutil.which('chromium-browser')
 DRIVER = shutil.which('chromedriver')
@@ -116,7 +116,10 @@ def chromium(width=1400, height=1100):
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
     options = webdriver.ChromeOptions()
-    for arg in ('--headless', '--no-sandbox', '--disable-gpu', f'--window-size={width},{height}'):
+    # No background networking: nothing but the page under test (loopback) is asked for.
+    for arg in ('--headless', '--no-sandbox', '--disable-gpu', f'--window-size={width},{height}',
+                '--disable-background-networking', '--disable-component-update',
+                '--disable-sync', '--no-first-run', '--disable-default-apps'):
         options.add_argument(arg)
     options.binary_location = BROWSER
     driver = webdriver.Chrome(options=options, service=Service(DRIVER))
@@ -124,6 +127,84 @@ def chromium(width=1400, height=1100):
         yield driver
     finally:
         driver.quit()
+
+
+# Counters in the page: what a tab receives (NiceGUI's messages: the live table's updates, the
+# 3D view's poses) and what it draws (the figure's ECharts 'finished' events, the 3D view's
+# three.js renders).
+_START_COUNTERS = """
+const find = (cls) => getElement(document.querySelector(cls));
+const c = window.hubo_counts = {table: 0, figures: 0, poses: 0, view: 0,
+                                t0: performance.now()};
+const table = document.querySelector('.hubo-live').id.slice(1);
+const view_id = document.querySelector('.hubo-view').id.slice(1);
+const poses = `return runMethod(${view_id}, "run_methods"`;
+window.socket.on('update', (msg) => { if (table in msg) c.table += 1; });
+window.socket.on('run_javascript', (msg) => { if (msg.code.startsWith(poses)) c.poses += 1; });
+find('.hubo-figures').chart.on('finished', () => { c.figures += 1; });
+const view = find('.hubo-view'), render = view.renderer.render.bind(view.renderer);
+view.renderer.render = (...args) => { c.view += 1; return render(...args); };
+"""
+_READ_COUNTERS = """
+const c = window.hubo_counts, s = (performance.now() - c.t0) / 1000;
+return {table: c.table / s, figures: c.figures / s, poses: c.poses / s, view: c.view / s};
+"""
+_READ_TABLE = """
+return [Date.now() / 1000, [...document.querySelectorAll('.hubo-live tbody tr')].map(
+  row => [...row.querySelectorAll('td')].map(td => td.textContent))];
+"""
+
+
+def live_table(driver):
+    """
+    Return {row label: [left, right]} of the page's live table, read at one instant.
+
+    In one script: the page replaces the table at each update, so that elements found by a
+    query go stale before a next query reads them.
+    """
+    return {cells[0]: cells[1:] for cells in driver.execute_script(_READ_TABLE)[1] if cells}
+
+
+_FIGURE_POINTS = """
+const chart = getElement(document.querySelector(arguments[0]))?.chart;
+const option = chart?.getOption();
+if (!option?.series) return [];
+return option.series.map(
+  s => [s.xAxisIndex ?? 0, option.dataset[s.datasetIndex ?? 0].source.length]);
+"""
+
+
+def figure_points(driver, panels=None):
+    """Return how many points each line of the page's figure draws now (in ``panels``)."""
+    return [n for panel, n in driver.execute_script(_FIGURE_POINTS, '.hubo-figures')
+            if panels is None or panel in panels]
+
+
+def page_rates(driver, seconds, poll_s=0.2):
+    """
+    Measure the open page for ``seconds`` [s]: how often it updates and draws, how far behind.
+
+    Returns per second the live table's updates received (``table``), the figure's redraws
+    (``figures``), the 3D view's poses received (``poses``) and frames drawn (``view``), and
+    the lag [s] of the
+    joint state shown (browser clock minus the state's stamp, read every ``poll_s``):
+    ``lag_p50``, ``lag_max`` and ``lag_growth`` (last second's median minus the first's).
+    """
+    driver.execute_script(_START_COUNTERS)
+    lags, end = [], time.monotonic() + seconds
+    while time.monotonic() < end:
+        now, rows = driver.execute_script(_READ_TABLE)
+        stamp = next((cells[1] for cells in rows if cells and cells[0] == STAMP_ROW), '')
+        if stamp:
+            lags.append(now - float(stamp))
+        time.sleep(poll_s)
+    rates = driver.execute_script(_READ_COUNTERS)
+    if not lags:
+        return {**rates, 'lag_p50': math.inf, 'lag_max': math.inf, 'lag_growth': math.inf}
+    ordered, per_s = sorted(lags), max(1, round(1.0 / poll_s))
+    head, tail = sorted(lags[:per_s]), sorted(lags[-per_s:])
+    return {**rates, 'lag_p50': ordered[len(ordered) // 2], 'lag_max': ordered[-1],
+            'lag_growth': tail[len(tail) // 2] - head[len(head) // 2]}
 
 
 class FakeSuite:
@@ -207,7 +288,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--port', type=int, default=0)
     parser.add_argument('--urdf-after', type=float, default=0.0)
-    parser.add_argument('--rates', type=float, nargs=3, default=(25.0, 10.0, 5.0),
+    parser.add_argument('--rates', type=float, nargs=3, default=(25.0, 30.0, 25.0),
                         help='of the live table, the 3D view and the figures [Hz]')
     args = parser.parse_args(argv)
     from .web import DashboardServer

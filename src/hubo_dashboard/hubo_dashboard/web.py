@@ -27,7 +27,6 @@ from nicegui import run, ui
 import uvicorn
 
 from .inputs import InputError
-from .live import POINTS_PER_S
 from .page import DashboardPage
 
 POST_ROUTES = ('fk', 'ik', 'play', 'disturb')
@@ -74,8 +73,8 @@ def _api(app, backend, calls):
 class DashboardServer:
     """The dashboard at ``http://host:port``; :meth:`start` serves it in a thread."""
 
-    def __init__(self, host, port, backend, calls, periods=(0.04, 0.1, 0.2), window_s=5.0,
-                 points_per_s=POINTS_PER_S):
+    def __init__(self, host, port, backend, calls, periods=(0.04, 1.0 / 30.0, 0.04),
+                 window_s=5.0):
         """
         Bind ``host``:``port`` (0: any free port); OSError if that cannot be done.
 
@@ -93,8 +92,7 @@ class DashboardServer:
         self.host, self.port = host, self._socket.getsockname()[1]
         app = FastAPI()
         _api(app, backend, calls)
-        ui.run_with(app, root=lambda: DashboardPage(backend, calls, periods, window_s,
-                                                    points_per_s),
+        ui.run_with(app, root=lambda: DashboardPage(backend, calls, periods, window_s),
                     title='HUBO FX-1 dashboard', show_welcome_message=False,
                     reconnect_timeout=RECONNECT_TIMEOUT_S)
         # Compressing a few hundred bytes 25 times a second per tab costs more than it saves

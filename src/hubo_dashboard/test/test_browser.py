@@ -13,7 +13,8 @@ import math
 import time
 
 from hubo_dashboard.testing import (browser_missing, chromium, fake_dashboard, FAKE_Q,
-                                    free_port, must_skip_browser_tests, type_into, until)
+                                    figure_points, free_port, live_table,
+                                    must_skip_browser_tests, type_into, until)
 from hubo_description import frames, registry
 from hubo_description.model import load_model
 from hubo_kinematics.kinematics import forward_kinematics
@@ -22,6 +23,7 @@ import pytest
 
 MODEL = load_model()
 WAIT_S = 30.0
+TORQUE_PANELS = (0, 1)     # the figure's plots of the left and right leg torques
 
 if must_skip_browser_tests():
     pytest.skip(browser_missing(), allow_module_level=True)
@@ -44,15 +46,6 @@ def text(driver, css):
     return driver.find_element('css selector', css).text
 
 
-def live_table(driver):
-    """Return {row label: (left, right)} of the live joints and feet table."""
-    rows = {}
-    for row in driver.find_elements('css selector', '.hubo-live tbody tr'):
-        cells = [c.text for c in row.find_elements('css selector', 'td')]
-        rows[cells[0]] = cells[1:]
-    return rows
-
-
 def open_live(driver, url):
     driver.get(url)
     assert until(lambda: text(driver, '.hubo-status'), lambda t: t == 'live', WAIT_S) == 'live'
@@ -71,9 +64,8 @@ def test_the_page_shows_the_joints_and_the_feet_of_the_suite(dashboard, browser)
         feet = [float(rows[f'foot {axis} [m] (base_link)'][k]) for axis in 'xyz']
         np.testing.assert_allclose(feet, T[:3, 3], atol=6e-5)
     # The figures draw the streams.
-    lengths = until(lambda: browser.execute_script(
-        "return document.querySelector('.hubo-torques').data.map(t => t.x.length)"),
-        lambda n: len(n) == 12 and min(n) > 20, WAIT_S)
+    lengths = until(lambda: figure_points(browser, TORQUE_PANELS),
+                    lambda n: len(n) == 12 and min(n) > 20, WAIT_S)
     assert len(lengths) == 12 and min(lengths) > 20
 
 
