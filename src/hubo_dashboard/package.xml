@@ -15,7 +15,7 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>pinocchio</exec_depend>
-  <!-- PyPI: nicegui (the page: FastAPI, uvicorn, Vue/Quasar, plotly.js, three.js); in
+  <!-- PyPI: nicegui (the page: FastAPI, uvicorn, Vue/Quasar, ECharts, three.js); in
        requirements.txt -->
 
   <test_depend>ament_flake8</test_depend>

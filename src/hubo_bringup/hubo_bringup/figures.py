@@ -209,9 +209,9 @@ def fig_workspace(out):
     return plot_workspace(out / 'workspace.png', n=WORKSPACE_SAMPLES, rng=WORKSPACE_SEED)
 
 
-def fig_ik_demo(model, out):
-    """Joint path and foot path of the report's open-loop IK (Fig. 5)."""
-    demo = ik_demo(model)
+def fig_ik_demo(model, out, start_q=None):
+    """Joint path and foot path of the report's open-loop IK (Fig. 5) from ``start_q`` [rad]."""
+    demo = ik_demo(model, start_q)
     res = demo.result
     plt = _plt()
     fig = plt.figure(figsize=(13, 5.5))
@@ -237,5 +237,8 @@ def fig_ik_demo(model, out):
     ax2.set_title(f'Foot path in dh_base: final error {res.position_error * 1e3:.2f} mm, '
                   f'path {limits} the limits', fontsize=9)
     ax2.legend(fontsize=7)
-    fig.suptitle(f'IK demonstration: {demo.start} -> {demo.target} m (report Fig. 5)')
+    start = ', '.join(f'{x:.3f}' for x in demo.start)
+    q0 = ', '.join(f'{x:.4g}' for x in np.degrees(demo.start_q))
+    fig.suptitle(f'IK demonstration: ({start}) -> {demo.target} m (report Fig. 5), '
+                 f'from q = ({q0}) deg')
     return _save(fig, out / 'ik_demo.png')

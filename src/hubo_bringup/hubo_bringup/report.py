@@ -15,7 +15,8 @@ What the report's MATLAB GUI showed, written as files (matplotlib, Agg backend, 
   without (``/hubo/vibration/open_loop``) against the commanded angle (Fig. 17);
 - ``workspace.png``: sampled foot workspace of both legs within the joint limits (Fig. 3);
 - ``ik_demo.png``: the report's open-loop IK of the right leg from (-0.125, 0.23, -1.21) to
-  (-0.5, -0.6, -0.5) in dh_base (Fig. 5), computed directly.
+  (-0.5, -0.6, -0.5) in dh_base (Fig. 5), computed directly, from the start configuration
+  ``--ik-start-deg`` (default (0, 0, 0, 30, -30, 0) deg: its foot is that point to 2 decimals).
 
 ``index.md`` and ``index.html`` list the figures with one line each (and the bag's topics).
 Times on the axes are seconds since the first recorded ``/joint_states`` sample (header stamps).
@@ -26,6 +27,8 @@ from pathlib import Path
 import sys
 
 from hubo_description.model import load_model
+from hubo_kinematics.demo import IK_DEMO_LEG
+import numpy as np
 
 from . import figures
 from .bag import recover_bag
@@ -33,8 +36,13 @@ from .index import write_index
 from .recording import Recording
 
 
-def write_report(bag, out, direct=True):
-    """Read ``bag``, write every figure and the index into ``out``; return the index path."""
+def write_report(bag, out, direct=True, ik_start_q=None):
+    """
+    Read ``bag``, write every figure and the index into ``out``; return the index path.
+
+    ``ik_start_q``: the IK demonstration's start configuration (6,) [rad] (None: its default,
+    ``hubo_kinematics.demo.IK_START_Q_DEG``).
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     model = load_model()
@@ -47,7 +55,7 @@ def write_report(bag, out, direct=True):
              ('vibration', lambda: figures.fig_vibration(rec, out))]
     if direct:
         steps += [('workspace', lambda: figures.fig_workspace(out)),
-                  ('IK demonstration', lambda: figures.fig_ik_demo(model, out))]
+                  ('IK demonstration', lambda: figures.fig_ik_demo(model, out, ik_start_q))]
     for what, make in steps:
         try:
             made = make()
@@ -70,6 +78,10 @@ def main(argv=None):
                    help='output directory (default BAG/report)')
     p.add_argument('--no-direct', action='store_true',
                    help='skip the figures computed directly (workspace, IK demonstration)')
+    p.add_argument('--ik-start-deg', type=float, nargs=6, metavar='Q', default=None,
+                   help='start configuration of the IK demonstration [deg], right hip yaw to '
+                        'ankle roll (default 0 0 0 30 -30 0: its foot is the start point of '
+                        'the report to its 2 decimals)')
     p.add_argument('--recover', action='store_true',
                    help='BAG was never closed (recorder killed): rebuild its flushed part as '
                         'BAG_recovered first')
@@ -84,7 +96,20 @@ def main(argv=None):
         print(f'hubo-report: {args.bag} is not a rosbag2 bag (no metadata.yaml){hint}',
               file=sys.stderr)
         return 2
-    index = write_report(args.bag, args.out or args.bag / 'report', not args.no_direct)
+    ik_start_q = None
+    if args.ik_start_deg is not None:
+        ik_start_q = np.radians(args.ik_start_deg)
+        leg = load_model().leg(IK_DEMO_LEG)
+        bad = [f'{name} {deg:g} deg not in [{np.degrees(lo):.1f}, {np.degrees(hi):.1f}]'
+               for name, deg, q, lo, hi in zip(leg.joint_names, args.ik_start_deg,
+                                               ik_start_q, leg.lower, leg.upper)
+               if not (np.isfinite(q) and lo <= q <= hi)]
+        if bad:
+            print('hubo-report: --ik-start-deg outside the joint limits: ' + '; '.join(bad),
+                  file=sys.stderr)
+            return 2
+    index = write_report(args.bag, args.out or args.bag / 'report', not args.no_direct,
+                         ik_start_q)
     print(f'hubo-report: wrote {index} and {index.with_suffix(".html").name}')
     return 0
 

@@ -145,6 +145,17 @@ def test_report_without_vibration_notes_it(tmp_path):
     assert (tmp_path / 'r' / 'joint_angles.png').stat().st_size > 10_000
 
 
+def test_report_ik_start_option_is_checked_against_the_limits(tmp_path, capsys):
+    from hubo_bringup.report import main
+    path = tmp_path / 'bag'
+    write_bag(path, duration=1.0)
+    assert main([str(path), '--ik-start-deg', '0', '0', '0', '30', '-95', '0']) == 2
+    assert capsys.readouterr().err.strip() == (
+        'hubo-report: --ik-start-deg outside the joint limits: '
+        'r_ankle_pitch -95 deg not in [-90.0, 90.0]')
+    assert not (path / 'report').exists()                  # nothing written
+
+
 def test_recover_the_flushed_part_of_an_unclosed_bag(tmp_path):
     import shutil
 
