@@ -1,0 +1,62 @@
+"""
+How well the hip loop follows a motion: the swing hip's deviation from its command.
+
+Pure numpy (scipy's FFT convolution through :func:`~hubo_vibration.simulation.simulate`), no
+ROS. A motion's joint samples (e.g. a hubo_trajectory plan tabulated on the loop's step) give
+the swing leg's hip roll and pitch per step, chosen as the node chooses them
+(:class:`~hubo_vibration.reference.SwingLegSelector`); the sampled loops, with the PD design or
+without control (u = r), are driven by that reference from rest, and the deviation is
+theta - r [rad] per step and axis. ``bench/vibration`` prints its RMS and peak per motion.
+"""
+
+import numpy as np
+
+from .controller import OPEN_LOOP
+from .plant import AXES
+from .reference import SwingLegSelector
+from .simulation import SampledLoop, simulate
+
+
+def swing_hip_reference(joint_names, positions, hip_names, dt, mode='auto'):
+    """
+    Return the swing leg's hip (roll, pitch) per sample (N, 2) [rad], and the leg per sample.
+
+    ``positions`` (N, J) [rad] in ``joint_names`` order, one sample every ``dt`` [s];
+    ``hip_names``: {leg: (roll name, pitch name)}; ``mode``: the selector's 'auto' | leg.
+    """
+    positions = np.asarray(positions, dtype=float)
+    columns = {leg: [list(joint_names).index(name) for name in names]
+               for leg, names in hip_names.items()}
+    selector = SwingLegSelector(mode)
+    reference, legs = np.empty((len(positions), len(AXES))), []
+    for k, row in enumerate(positions):
+        hips = {leg: row[cols] for leg, cols in columns.items()}
+        leg = selector.update(hips, dt)
+        reference[k] = hips[leg]
+        legs.append(leg)
+    return reference, legs
+
+
+def hip_deviation(cfg, reference, control=True):
+    """
+    Return theta - r (N, 2) [rad] of the hip loops driven by ``reference`` (N, 2) [rad].
+
+    ``cfg``: a LoopConfig (plants, PD gains, step dt). ``control`` False: the open loop u = r.
+    Each axis starts at rest at the reference's first sample (the loop's equilibrium there).
+    Sample k is the state before the step that applies r_k.
+    """
+    reference = np.asarray(reference, dtype=float)
+    out = np.empty_like(reference)
+    for k, axis in enumerate(AXES):
+        gains = cfg.gains[axis] if control else OPEN_LOOP
+        loop = SampledLoop(cfg.plants[axis], gains, cfg.dt)
+        states = simulate(loop, loop.equilibrium(reference[0, k]), reference[:, k])
+        out[:, k] = states[:-1, 0] - reference[:, k]
+    return out
+
+
+def deviation_summary(deviation):
+    """Return {'rms': (2,), 'peak': (2,)} [rad] per axis of a deviation (N, 2)."""
+    deviation = np.asarray(deviation, dtype=float)
+    return {'rms': np.sqrt(np.mean(deviation ** 2, axis=0)),
+            'peak': np.max(np.abs(deviation), axis=0)}
