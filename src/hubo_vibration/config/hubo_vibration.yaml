@@ -11,5 +11,5 @@ hubo_vibration:
     control_enabled: true
     closed_loop_frequency: 30.0    # wc [rad/s]: double closed-loop pole at -wc (>= w_n roll 22.3)
     derivative_filter_tau: 0.002   # dirty-derivative time constant [s], well below 1/wc = 33 ms
-    feedforward: inverse           # inverse (zero static error) | unity (u = r + ...)
+    feedforward: dynamic           # dynamic (plant inverse on r, r', r'') | inverse | unity
     swing_leg: auto                # auto | left | right

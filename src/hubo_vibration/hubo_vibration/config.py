@@ -35,6 +35,7 @@ SPECS = (
     ParamSpec('derivative_filter_tau', DOUBLE,
               'dirty-derivative time constant [s] (0: ideal rate), < 1/(2 wc)', 0.0, 1.0),
     ParamSpec('feedforward', STRING,
+              "'dynamic' (the plant's inverse on the reference: r, r' and r'' fed forward), "
               "'inverse' (Kff = den/num, zero static error) or 'unity' (Kff = 1)",
               choices=FEEDFORWARD_MODES),
     ParamSpec('swing_leg', STRING, "'auto' (hip moving most), 'left', 'right'",

@@ -25,7 +25,12 @@ tau < 1/(2 wc) (else p <= 0: unstable or not real), Kp >= 0, i.e. wc^2 (1 - 2 wc
 (the loop may only stiffen the joint; with tau = 0: wc >= w_n = sqrt(den)).
 
 Tracking: theta/r = num (Kff + Kp) (tau s + 1) / P(s), static gain num (Kff + Kp) / (den + num Kp).
-* ``feedforward='inverse'`` (default): Kff = den / num (the plant's inverse DC gain), zero
+* ``feedforward='dynamic'``: the plant's inverse on the reference, u_ff = (r'' + den r) / num,
+  plus Kd r' (the derivative of the error, not of theta alone): Kff = den / num, Kv = Kd,
+  Ka = 1 / num. Then e = r - theta obeys e'' = -(den + num Kp) e - num Kd e' (tau = 0): the
+  loop follows any smooth r exactly once at rest on it; with tau > 0 the rate fed forward is
+  unfiltered while the measured one is filtered, an O(tau) mismatch.
+* ``feedforward='inverse'``: Kff = den / num (the plant's inverse DC gain), zero
   steady-state error for a constant r, for any reading of the roll numbers.
 * ``feedforward='unity'``: Kff = 1, i.e. u = r + Kp (r - theta) - Kd d, the servo's natural
   command. Steady-state error (r - theta)/r = (den - num) / (den + num Kp): 0 for pitch, but for
@@ -50,7 +55,7 @@ import math
 
 import numpy as np
 
-FEEDFORWARD_MODES = ('inverse', 'unity')
+FEEDFORWARD_MODES = ('dynamic', 'inverse', 'unity')
 
 
 class DesignError(ValueError):
@@ -60,10 +65,12 @@ class DesignError(ValueError):
 @dataclass(frozen=True)
 class PDGains:
     """
-    Gains of ``u = Kff r + Kp (r - theta) - Kd d``: kp [rad/rad], kd [s], kff [rad/rad].
+    Gains of ``u = Kff r + Kv r' + Ka r'' + Kp (r - theta) - Kd d``.
 
-    ``tau`` [s] is the derivative filter time constant, ``wc`` [rad/s] the design frequency
-    (0 for a loop that was not designed, e.g. :data:`OPEN_LOOP`).
+    kp [rad/rad], kd [s], kff [rad/rad]; kv [s] and ka [s^2] feed the reference's rate and
+    acceleration forward (0 but in the 'dynamic' design). ``tau`` [s] is the derivative filter
+    time constant, ``wc`` [rad/s] the design frequency (0 for a loop that was not designed,
+    e.g. :data:`OPEN_LOOP`).
     """
 
     kp: float
@@ -71,11 +78,23 @@ class PDGains:
     kff: float
     tau: float = 0.0
     wc: float = 0.0
+    kv: float = 0.0
+    ka: float = 0.0
 
     @property
     def kr(self):
         """Total reference gain Kff + Kp [rad/rad]."""
         return self.kff + self.kp
+
+    def reference_offset(self, rate, acceleration):
+        """
+        Return the feed-forward of ``rate`` [rad/s], ``acceleration`` [rad/s^2] as a reference.
+
+        (Kv r' + Ka r'') / Kr [rad]: added to r, the loop sees u of the full law (the sampled
+        loops take one reference input). Arrays broadcast.
+        """
+        return (self.kv * np.asarray(rate, float) + self.ka * np.asarray(acceleration, float)
+                ) / self.kr
 
 
 OPEN_LOOP = PDGains(kp=0.0, kd=0.0, kff=1.0)
@@ -119,10 +138,12 @@ def design_pd(plant, wc, tau=0.0, feedforward='inverse'):
             f'already stiffer (w_n = {plant.natural_frequency!r} rad/s); need wc >= '
             f'{w_min!r} rad/s with tau = {tau:g} s (w_n itself is accepted within a relative '
             f'{STIFFNESS_REL_TOL:g}: Kp = 0)')
-    gains = PDGains(kp=max(0.0, (stiffness - plant.den) / plant.num),
-                    kd=2.0 * wc * (1.0 - wc * tau) ** 2 / plant.num,
-                    kff=plant.den / plant.num if feedforward == 'inverse' else 1.0,
-                    tau=float(tau), wc=float(wc))
+    kd = 2.0 * wc * (1.0 - wc * tau) ** 2 / plant.num
+    dynamic = feedforward == 'dynamic'
+    gains = PDGains(kp=max(0.0, (stiffness - plant.den) / plant.num), kd=kd,
+                    kff=plant.den / plant.num if feedforward != 'unity' else 1.0,
+                    tau=float(tau), wc=float(wc),
+                    kv=kd if dynamic else 0.0, ka=1.0 / plant.num if dynamic else 0.0)
     if not np.all(np.real(closed_loop_poles(plant, gains)) < 0.0):
         raise DesignError(f'closed loop not stable with {gains}')  # not reachable by design
     return gains

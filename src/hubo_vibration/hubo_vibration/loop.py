@@ -48,6 +48,7 @@ class HipLoop:
         self.engine = VibrationEngine(cfg.plants, cfg.gains, cfg.dt, control_enabled)
         self.selector = SwingLegSelector(swing_leg)
         self.ref, self.hips, self.last_hips_ns = np.zeros(2), None, None
+        self.ref_rate, self.ref_acc = np.zeros(2), np.zeros(2)    # [rad/s], [rad/s^2]
         rate = 1.0 / cfg.dt
         self.grid = SampleGrid(rate, origin_ns, max_catch_up=MAX_CATCH_UP_S * rate)
         self.bad_messages, self.skipped_steps = 0, 0
@@ -64,25 +65,36 @@ class HipLoop:
         self.selector = SwingLegSelector(mode, initial=old)
         if self.selector.leg != old:
             self.ref = self.hips[self.selector.leg] if self.hips else np.zeros(2)
+            self.ref_rate, self.ref_acc = np.zeros(2), np.zeros(2)   # until the next sample
             self.engine.reset(self.ref)
 
-    def follow(self, names, positions, now_ns):
+    def follow(self, names, positions, now_ns, velocities=()):
         """
         Take the hip angles [rad] of a /joint_states sample received at ``now_ns`` as reference.
 
+        ``velocities`` [rad/s] (the sample's, may be empty) give the reference's rate, and their
+        change since the last sample its acceleration, for a design that feeds them forward.
         ValueError (counted in ``bad_messages``) when the sample lacks the hip joints.
         """
         try:
             hips = hip_angles(names, positions, self.hip_names)
+            rates = (hip_angles(names, velocities, self.hip_names)
+                     if len(velocities) == len(names) else None)
         except (ValueError, TypeError) as exc:
             self.bad_messages += 1
             raise ValueError(str(exc)) from None
         first, leg = self.last_hips_ns is None, self.selector.leg
         dt = 0.0 if first else (now_ns - self.last_hips_ns) * 1e-9
         self.last_hips_ns = now_ns
-        if self.selector.update(hips, dt) != leg or first:
+        switched = self.selector.update(hips, dt) != leg or first
+        if switched:
             self.engine.reset(hips[self.selector.leg])   # the new swing leg starts at rest
-        self.ref, self.hips = hips[self.selector.leg], hips
+        rate = np.zeros(2) if rates is None else rates[self.selector.leg]
+        if switched or dt <= 0.0 or rates is None:
+            self.ref_acc = np.zeros(2)
+        else:
+            self.ref_acc = (rate - self.ref_rate) / dt
+        self.ref, self.ref_rate, self.hips = hips[self.selector.leg], rate, hips
 
     def joint_names(self):
         """Return the (roll, pitch) joint names of the swing leg, as a list."""
@@ -104,7 +116,7 @@ class HipLoop:
         n = len(stamps) - fresh
         current = self.engine.xi[None].copy() if fresh else None
         start = time.perf_counter()
-        states = self.engine.advance(n, self.ref)
+        states = self.engine.advance(n, self.ref, self.ref_rate, self.ref_acc)
         if n:
             self.compute.append((time.perf_counter() - start) / n)
             self.lateness.append((now_ns - stamps[-1]) * 1e-9)   # lag of the newest step [s]

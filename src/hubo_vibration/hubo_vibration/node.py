@@ -70,7 +70,8 @@ class VibrationNode(Node):
             self.loop.bad_messages += 1           # as follow() counts the messages it refuses
             return self._skip(exc)
         try:
-            self.loop.follow(msg.names, msg.position, self.get_clock().now().nanoseconds)
+            self.loop.follow(msg.names, msg.position, self.get_clock().now().nanoseconds,
+                             msg.velocity)
         except ValueError as exc:
             self._skip(exc)
 

@@ -198,17 +198,31 @@ class VibrationEngine:
             if axis in ('', name.split('_')[1]):
                 self.xi[i, cols] += magnitude
 
-    def step(self, r):
-        """Advance one period with reference ``r`` (roll, pitch) [rad]; return the state (4, 3)."""
-        self.xi = sampled_step(self.phi, self.gamma, self.xi, np.tile(np.asarray(r, float), 2))
+    def _references(self, r, rate, acceleration):
+        # The closed loops take the feed-forward of the reference's rate and acceleration as a
+        # reference offset (PDGains.reference_offset); the open loops take r as it is.
+        r = np.asarray(r, dtype=float)
+        closed = [r[k] + lp.gains.reference_offset(rate[k], acceleration[k])
+                  for k, lp in enumerate(self.loops[:len(AXES)])]
+        return np.concatenate([closed, r])
+
+    def step(self, r, rate=(0.0, 0.0), acceleration=(0.0, 0.0)):
+        """
+        Advance one period with reference ``r`` (roll, pitch) [rad]; return the state (4, 3).
+
+        ``rate`` [rad/s], ``acceleration`` [rad/s^2]: the reference's, for a design that feeds
+        them forward ('dynamic'; the others ignore them).
+        """
+        self.xi = sampled_step(self.phi, self.gamma, self.xi,
+                               self._references(r, rate, acceleration))
         self.steps += 1
         return self.xi
 
-    def advance(self, n, r):
-        """Advance ``n`` periods at a constant ``r``; return the states after each, (n, 4, 3)."""
+    def advance(self, n, r, rate=(0.0, 0.0), acceleration=(0.0, 0.0)):
+        """Advance ``n`` periods at constant references; return the states after each (n, 4, 3)."""
         if n == 1:
-            return self.step(r).copy()[None]
-        r4 = np.tile(np.asarray(r, dtype=float), 2)
+            return self.step(r, rate, acceleration).copy()[None]
+        r4 = self._references(r, rate, acceleration)
         out = []
         while n > 0:
             m = min(n, self.max_batch)
@@ -220,12 +234,12 @@ class VibrationEngine:
             n -= m
         return np.concatenate(out) if out else np.zeros((0, 4, 3))
 
-    def update(self, elapsed, r):
+    def update(self, elapsed, r, rate=(0.0, 0.0), acceleration=(0.0, 0.0)):
         """Advance by the periods due in ``elapsed`` [s] (remainder kept); return (n, 4, 3)."""
         self._pending += float(elapsed)
         n = int(math.floor(self._pending / self.dt + 1e-9))
         self._pending -= n * self.dt
-        return self.advance(n, r)
+        return self.advance(n, r, rate, acceleration)
 
 
 def disturbance_responses(plants, gains, dt, duration, angle=0.0, impulse=0.0):

@@ -37,20 +37,33 @@ def swing_hip_reference(joint_names, positions, hip_names, dt, mode='auto'):
     return reference, legs
 
 
-def hip_deviation(cfg, reference, control=True):
+def hips_of(joint_names, values, hip_names, legs):
+    """Return the (roll, pitch) columns of ``values`` (N, J) of leg ``legs[k]`` per row (N, 2)."""
+    values = np.asarray(values, dtype=float)
+    index = {leg: [list(joint_names).index(name) for name in names]
+             for leg, names in hip_names.items()}
+    return np.array([values[k, index[leg]] for k, leg in enumerate(legs)])
+
+
+def hip_deviation(cfg, reference, control=True, rate=None, acceleration=None):
     """
     Return theta - r (N, 2) [rad] of the hip loops driven by ``reference`` (N, 2) [rad].
 
     ``cfg``: a LoopConfig (plants, PD gains, step dt). ``control`` False: the open loop u = r.
-    Each axis starts at rest at the reference's first sample (the loop's equilibrium there).
-    Sample k is the state before the step that applies r_k.
+    ``rate`` [rad/s], ``acceleration`` [rad/s^2] (N, 2): the reference's, fed forward by a
+    'dynamic' design (None: zero). Each axis starts at rest at the reference's first sample (the
+    loop's equilibrium there). Sample k is the state before the step that applies r_k.
     """
     reference = np.asarray(reference, dtype=float)
+    zero = np.zeros_like(reference)
+    rate = zero if rate is None else np.asarray(rate, dtype=float)
+    acceleration = zero if acceleration is None else np.asarray(acceleration, dtype=float)
     out = np.empty_like(reference)
     for k, axis in enumerate(AXES):
         gains = cfg.gains[axis] if control else OPEN_LOOP
         loop = SampledLoop(cfg.plants[axis], gains, cfg.dt)
-        states = simulate(loop, loop.equilibrium(reference[0, k]), reference[:, k])
+        drive = reference[:, k] + gains.reference_offset(rate[:, k], acceleration[:, k])
+        states = simulate(loop, loop.equilibrium(reference[0, k]), drive)
         out[:, k] = states[:-1, 0] - reference[:, k]
     return out
 

@@ -94,6 +94,20 @@ def test_reference_and_swing_leg():
     np.testing.assert_allclose(hip.engine.xi[:, 1], 0.0)
 
 
+def test_the_reference_rate_and_acceleration_come_from_the_velocities():
+    hip, _ = make_loop(swing_leg='left')
+    names = list(MODEL.joint_names)
+    q, qd = np.zeros(12), np.zeros(12)
+    pitch = names.index('l_hip_pitch')
+    for k in range(3):                          # 5 ms apart, the left hip pitch accelerating
+        qd[pitch] = 0.4 * k
+        hip.follow(names, q.tolist(), ORIGIN + k * 5 * MS, qd.tolist())
+    np.testing.assert_allclose(hip.ref_rate, [0.0, 0.8])
+    np.testing.assert_allclose(hip.ref_acc, [0.0, 0.4 / 0.005])
+    hip.follow(names, q.tolist(), ORIGIN + 20 * MS)          # no velocities: nothing fed forward
+    np.testing.assert_allclose([hip.ref_rate, hip.ref_acc], 0.0)
+
+
 def test_configure_keeps_the_state():
     hip, _ = make_loop()
     hip.engine.inject('', 'angle', 0.02)

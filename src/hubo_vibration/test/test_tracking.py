@@ -65,3 +65,35 @@ def test_summary_gives_rms_and_peak_per_axis():
     s = deviation_summary([[1.0, -2.0], [-1.0, 0.0]])
     np.testing.assert_allclose(s['rms'], [1.0, np.sqrt(2.0)])
     np.testing.assert_allclose(s['peak'], [1.0, 2.0])
+
+
+@pytest.mark.parametrize('tau', [0.0, 0.002])
+def test_the_dynamic_feedforward_follows_a_ramp_and_a_sine(tau):
+    """The plant's inverse on r, r', r'': the error obeys a homogeneous loop (tau = 0)."""
+    cfg = config(derivative_filter_tau=tau, feedforward='dynamic')
+    static = config(derivative_filter_tau=tau, feedforward='inverse')
+    n, v, w = 3000, 0.5, 6.0
+    t = np.arange(n) * cfg.dt
+    ramp = np.column_stack([v * t] * 2)
+    rate = np.full_like(ramp, v)
+    lag = -hip_deviation(cfg, ramp, True, rate, np.zeros_like(ramp))[-1]
+    lag_static = -hip_deviation(static, ramp, True, rate, np.zeros_like(ramp))[-1]
+    assert np.all(np.abs(lag) < v * cfg.dt) and np.all(lag_static > 1e2 * np.abs(lag))
+    # A sine from rest at 0 (r' = A w at t = 0: a start transient, then it tracks).
+    sine = np.column_stack([0.1 * np.sin(w * t)] * 2)
+    dev = hip_deviation(cfg, sine, True, np.column_stack([0.1 * w * np.cos(w * t)] * 2),
+                        np.column_stack([-0.1 * w * w * np.sin(w * t)] * 2))
+    dev_static = hip_deviation(static, sine, True)
+    tail = slice(n // 2, None)
+    # With the derivative filter, the rate fed forward is unfiltered: an O(tau) rest (1.3 %).
+    bound = 0.01 if tau == 0.0 else 0.05
+    assert np.max(np.abs(dev[tail])) < bound * np.max(np.abs(dev_static[tail]))
+
+
+def test_dynamic_design_gains():
+    plant = config().plants['roll']
+    g = config(derivative_filter_tau=0.0, feedforward='dynamic').gains['roll']
+    assert (g.kv, g.ka, g.kff) == (g.kd, 1.0 / plant.num, plant.den / plant.num)
+    assert g.reference_offset(2.0, 3.0) == pytest.approx((2.0 * g.kd + 3.0 / plant.num) / g.kr)
+    static = config(feedforward='inverse').gains['roll']
+    assert (static.kv, static.ka, static.reference_offset(2.0, 3.0)) == (0.0, 0.0, 0.0)
