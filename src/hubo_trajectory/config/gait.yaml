@@ -3,8 +3,11 @@
 #
 # The report shows the six poses only as a figure (not in the text), so they are designed here:
 # a slow, human-like sagittal gait seen from the fixed hip (report section E, assumption 1: the
-# base frame does not move), i.e. treadmill walking. In every pose one leg supports (its sole on
-# the ground) and the other swings (its sole above the ground); the legs alternate.
+# base frame does not move), i.e. treadmill walking. A foot is on the ground at every instant:
+# poses 1, 2, 4, 5 have one support foot (its sole on the ground) and one swing foot (above
+# it); poses 3 and 6 are double support (the swing foot has landed, swing_z 0), and the next
+# transition lifts the other foot. So support passes from foot to foot in a double-support
+# phase (about 65 ms with both soles within 0.5 mm of the ground, around poses 3 and 6).
 #
 # Each pose gives the foot tips (frame 7, the sole) in base_link (x forward of the hip centre):
 #   support foot:  x = support_x * step_length,  z = ground
@@ -12,14 +15,16 @@
 # with ground = (z of the sole with straight legs, q = 0) + crouch, so the support knee stays
 # bent. Each foot keeps its hip's lateral offset (no yaw, no roll) and its foot link vertical;
 # the joint angles follow from the sagittal leg IK in hubo_trajectory.gait (checked against the
-# forward kinematics of hubo_kinematics). The motion is a cubic (or quintic) between successive
-# poses, 1 -> 2 -> ... -> 6 -> 1, each transition taking pose_duration * duration_scale (of the
-# pose it arrives at); the velocity is zero at every pose (report section E, assumption 3).
-# Between two poses the joints follow the cubic, not the feet: with the defaults the support
-# sole dips up to about 3.4 mm below the ground line and the swing sole stays at least
-# step_height/2 above it during the swing transitions (tested in test/test_gait.py).
+# forward kinematics of hubo_kinematics). Between successive poses, 1 -> 2 -> ... -> 6 -> 1,
+# each foot moves on the straight line between its two targets, timed by the cubic (or quintic)
+# blend s(t) of pose_duration * duration_scale (of the pose it arrives at); the joints are the
+# sagittal IK of samples 10 ms apart and a C2 spline through them, at rest at every pose
+# (report section E, assumption 3). So the support sole stays on the ground between the poses
+# too (to under 1e-6 mm at every 1 ms sample; tested in test/test_gait.py).
 # Over a pass each foot goes +L/2 -> 0 -> -L/2 on the ground, then -L/2 -> 0 -> +L/2 in the air:
 # step_length is the distance between the feet when the support changes (poses 3/4 and 6/1).
+# The walk's ground is crouch above the stand pose's (q = 0): the blend into the walk lifts
+# both feet by crouch with the hip fixed (issue 15: not yet one ground for all motions).
 # Picture: docs/gait_poses.png (console script gait_plot).
 
 step_length: 0.30      # m
@@ -40,11 +45,11 @@ poses:
     swing_x: 0.0
     swing_z: 1.0
     duration_scale: 1.0
-  - name: right support, left before heel strike
+  - name: double support, left heel strike
     support: right
     support_x: -0.5
     swing_x: 0.5
-    swing_z: 0.5
+    swing_z: 0.0
     duration_scale: 1.0
   - name: left support, right toe-off
     support: left
@@ -58,9 +63,9 @@ poses:
     swing_x: 0.0
     swing_z: 1.0
     duration_scale: 1.0
-  - name: left support, right before heel strike
+  - name: double support, right heel strike
     support: left
     support_x: -0.5
     swing_x: 0.5
-    swing_z: 0.5
+    swing_z: 0.0
     duration_scale: 1.0

@@ -100,9 +100,34 @@ def gait_poses(model, step_length, step_height, crouch, gait=None):
                                 'leaves the joint limits')
             q_legs.append(q_leg)
         swing = registry.other_leg(pose['support'])
-        if not feet[swing][2] > feet[pose['support']][2]:
+        if float(pose['swing_z']) < 0.0 or (float(pose['swing_z']) > 0.0
+                                            and not feet[swing][2] > feet[pose['support']][2]):
             raise PlanError(f'{label}: the swing foot does not clear the ground')
         poses.append(GaitPose(name=pose['name'], support=pose['support'],
                               q=np.concatenate(q_legs), feet=feet,
                               duration_scale=float(pose.get('duration_scale', 1.0))))
     return poses
+
+
+def transition_leg_samples(model, pose, nxt, progress):
+    """
+    Return the joints (m, 12) [rad] of the transition ``pose`` -> ``nxt`` at ``progress`` (m,).
+
+    ``progress`` in [0, 1]. Each foot moves on the straight line between its two targets [m,
+    base_link] at that progress, and the sagittal IK gives the joints: a foot on the ground at
+    both ends stays on it exactly (a joint-space cubic between the poses let the support foot
+    dip up to 3.4 mm below the ground).
+    """
+    progress = np.asarray(progress, dtype=float)
+    q = np.empty((progress.size, len(model.joint_names)))
+    for name in registry.LEGS:
+        leg = model.leg(name)
+        cols = [model.joint_names.index(j) for j in leg.joint_names]
+        p0, p1 = pose.feet[name], nxt.feet[name]
+        for k, s in enumerate(progress):
+            target = point_to_dh_base(p0 + s * (p1 - p0), registry.FRAME_BASE_LINK, model)
+            try:
+                q[k, cols] = sagittal_leg_ik(leg, target)
+            except KinematicsError as exc:
+                raise PlanError(f'walk {pose.name} -> {nxt.name}: {exc}') from None
+    return q

@@ -17,7 +17,9 @@ arguments: nothing here reads a clock.
   where that spline would overshoot a joint limit between samples (IK solutions resting on a
   limit) a shape-preserving PCHIP (C1, no overshoot) is used instead. At the samples the foot is
   on the line to the IK tolerance (1e-7 m); in between, within about 1e-7 m for the defaults.
-* ``walk``: the six-pose gait of :mod:`hubo_trajectory.gait` (Fig. 6), pose 1 -> ... -> 6 -> 1.
+* ``walk``: the six-pose gait of :mod:`hubo_trajectory.gait` (Fig. 6), pose 1 -> ... -> 6 -> 1,
+  the feet on straight lines between the poses (sagittal IK every 10 ms, a C2 spline through
+  it, at rest at each pose): a foot is on the ground at every instant (poses 3 and 6: both).
 
 Blend-in: a Hermite segment from the current (q, qd[, qdd]) to the body's first pose at rest in
 ``blend_duration`` (the cubic matches position and velocity, the quintic the acceleration too);
@@ -44,11 +46,12 @@ from hubo_kinematics.ik import solve_ik
 import numpy as np
 
 from .exceptions import PlanError, UnknownMotion
-from .gait import gait_poses
+from .gait import gait_poses, transition_leg_samples
 from .plan import HermiteSegment, Plan, SPLINE_PCHIP, SplineSegment
 from .settings import check_settings, default_settings
 
 CHECK_DT = 0.002            # [s] finest grid of the limit check
+WALK_SAMPLE_DT = 0.01       # [s] between the IK samples of a walk transition
 REST_TOL = 1e-12            # [rad], [rad/s]: below this the robot rests at the body start
 BLEND_RETRY = (1.0, 0.5, 0.25)
 KICK_IK_TOL = 1e-7          # [m] IK tolerance of the kick line samples
@@ -207,13 +210,24 @@ def walk_poses(model, s):
 
 
 def _walk_body(model, s, interp, scale):
+    # Between two poses the feet move on straight lines in base_link, timed by the Hermite
+    # blend s(t), the joints from the sagittal IK of samples and a C2 spline through them
+    # (zero velocity at each pose): the support foot stays on the ground, not only at the poses.
     poses = walk_poses(model, s)
     segments = []
     for k, pose in enumerate(poses):
         nxt = poses[(k + 1) % len(poses)]
-        duration = s['walk.pose_duration'] * nxt.duration_scale * scale
-        segments.append(HermiteSegment.between(pose.q, nxt.q, duration, interpolation=interp,
-                                               label=f'walk pose {k + 1} -> {(k + 1) % 6 + 1}'))
+        nominal = s['walk.pose_duration'] * nxt.duration_scale
+        duration = nominal * scale
+        # As many samples at every speed: the same path, only timed differently.
+        n = max(9, int(math.ceil(nominal / WALK_SAMPLE_DT)) + 1)
+        times = np.linspace(0.0, duration, n)
+        progress = hermite_evaluate(hermite_coefficients(0.0, 1.0, duration,
+                                                         interpolation=interp),
+                                    duration, times)[0][:, 0]
+        path = transition_leg_samples(model, pose, nxt, progress)
+        segments.append(SplineSegment(times, path,
+                                      label=f'walk pose {k + 1} -> {(k + 1) % 6 + 1}'))
     return segments
 
 

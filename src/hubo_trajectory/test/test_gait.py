@@ -39,7 +39,8 @@ def test_six_poses_alternate_support_and_clear_the_ground():
         assert feet[pose.support][0] == pytest.approx(spec['support_x'] * L, abs=FK_TOL)
         assert feet[pose.swing][0] == pytest.approx(spec['swing_x'] * L, abs=FK_TOL)
         assert feet[pose.swing][2] - ground == pytest.approx(spec['swing_z'] * H, abs=FK_TOL)
-        assert feet[pose.swing][2] > feet[pose.support][2] + 0.25 * H
+        if spec['swing_z'] > 0.0:
+            assert feet[pose.swing][2] > feet[pose.support][2] + 0.25 * H
         assert MODEL.leg('left').within_limits(pose.q[:6])
         assert MODEL.leg('right').within_limits(pose.q[6:])
         # human-like: knees bent forward, yaw and roll zero, sole level
@@ -63,7 +64,7 @@ def test_sagittal_ik_matches_forward_kinematics():
             assert np.linalg.norm(foot_position(leg, q) - target) < FK_TOL
 
 
-def test_walk_follows_the_poses_and_keeps_the_swing_foot_up():
+def test_walk_follows_the_poses():
     settings = {'walk.step_length': L, 'walk.step_height': H, 'walk.crouch': CROUCH,
                 'walk.pose_duration': 0.4}
     plan = plan_motion('walk', settings, loop=True)
@@ -71,15 +72,38 @@ def test_walk_follows_the_poses_and_keeps_the_swing_foot_up():
     assert len(plan.segments) == 6 and plan.duration == pytest.approx(2.4)
     for k, pose in enumerate(poses):
         assert np.allclose(plan.sample(plan.starts[k]).q[0], pose.q, atol=1e-12)
-    ground = STRAIGHT_Z + CROUCH
-    # within a half-cycle's two swing transitions the swing sole stays >= H/2 - 1 mm up and the
-    # support sole within 5 mm of the ground (joint-space cubics: it dips about 3.4 mm)
-    for k in (0, 1, 3, 4):
-        t = plan.starts[k] + np.linspace(0, plan.segments[k].duration, 101)
-        feet = feet_base_link_many(plan.sample(t).q)
-        swing, support = poses[k].swing, poses[k].support
-        assert feet[swing][:, 2].min() > ground + 0.5 * H - 1e-3
-        assert np.abs(feet[support][:, 2] - ground).max() < 5e-3
+        assert np.all(plan.sample(plan.starts[k]).qd == 0.0)           # at rest at each pose
+    # Double support at the two poses where the support changes (3 and 6), single elsewhere.
+    assert [k for k, p in enumerate(poses) if np.allclose(
+        p.feet['left'][2], p.feet['right'][2], atol=FK_TOL)] == [2, 5]
+
+
+@pytest.mark.parametrize('interpolation', ['cubic', 'quintic'])
+def test_every_millisecond_of_the_walk_keeps_a_foot_on_the_ground(interpolation):
+    """Issue 15: every segment and the loop's seam (6 -> 1), each 1 ms sample, 0.5 mm."""
+    plan = plan_motion('walk', {'interpolation': interpolation}, loop=True)
+    s = default_settings()
+    ground = STRAIGHT_Z + s['walk.crouch']
+    t = np.arange(0.0, 2.0 * plan.duration, 1e-3)                    # two passes: the seam
+    feet = feet_base_link_many(plan.sample(t).q)
+    height = np.column_stack([feet[name][:, 2] - ground for name in registry.LEGS])
+    assert height.min() > -5e-4                                       # never below the ground
+    assert np.max(np.min(np.abs(height), axis=1)) < 5e-4             # always a foot on it
+    # Support passes in a double-support phase: both feet down around poses 3 and 6 ...
+    both = np.all(np.abs(height) < 5e-4, axis=1)
+    edges = np.flatnonzero(np.diff(both.astype(int)))
+    phases = [(t[a + 1], t[b]) for a, b in zip(edges[::2], edges[1::2])]
+    changes = plan.starts[[2, 5]]
+    assert len(phases) == 4 and all(b - a > 0.02 for a, b in phases), phases
+    assert all(any(a <= c + k * plan.duration <= b for a, b in phases)
+               for c in changes for k in (0, 1))
+    # ... and in between the swing foot is up (1 mm and more, but near its landing/lift-off).
+    poses = gait_poses(MODEL, s['walk.step_length'], s['walk.step_height'], s['walk.crouch'])
+    for k in range(len(poses)):
+        start, end = plan.starts[k], plan.starts[k] + plan.segments[k].duration
+        middle = (t % plan.duration >= start + 0.15) & (t % plan.duration <= end - 0.15)
+        swing = registry.LEGS.index(poses[(k + 1) % len(poses)].swing)   # the one in the air
+        assert height[middle, swing].min() > 1e-3, k
 
 
 def feet_base_link_many(q):
