@@ -28,11 +28,12 @@ def _leg_geometry(leg):
 
 def sagittal_leg_ik(leg, foot_dh):
     """
-    Joint angles (6,) [rad] putting the foot tip of ``leg`` at ``foot_dh`` (3,) [m], dh_base.
+    Return the joints (..., 6) [rad] putting ``leg``'s foot tip at ``foot_dh`` (..., 3) [m].
 
-    Only the sagittal components (y, z) relative to the hip are used; the foot's x must be the
-    hip's (no roll). The foot link is kept vertical. Raises InvalidRequest for a foot beside
-    the hip's sagittal plane, UnreachableTarget when out of reach.
+    ``foot_dh`` is in dh_base; only its sagittal components (y, z) relative to the hip are
+    used, and its x must be the hip's (no roll). The foot link is kept vertical. Vectorised
+    over leading dimensions (one geometry for all). Raises InvalidRequest for a foot beside the
+    hip's sagittal plane, UnreachableTarget when out of reach (naming the first such target).
 
     Worked example (right leg, foot 1.277 m below the hip = straight leg): all joints zero.
 
@@ -43,20 +44,25 @@ def sagittal_leg_ik(leg, foot_dh):
     """
     hip, thigh, shank, foot = _leg_geometry(leg)
     foot_dh = np.asarray(foot_dh, dtype=float)
-    if abs(foot_dh[0] - hip[0]) > SAGITTAL_TOL:
-        raise InvalidRequest(f'{leg.name} foot x = {foot_dh[0]:.4f} m (dh_base) must equal the '
+    beside = np.abs(foot_dh[..., 0] - hip[0]) > SAGITTAL_TOL
+    if np.any(beside):
+        bad = foot_dh[beside][0]
+        raise InvalidRequest(f'{leg.name} foot x = {bad[0]:.4f} m (dh_base) must equal the '
                              f'hip x = {hip[0]:.4f} m in a sagittal pose')
-    y, z = foot_dh[1] - hip[1], foot_dh[2] - hip[2] + foot  # ankle relative to the hip
-    reach = float(np.hypot(y, z))
-    if reach > thigh + shank + 1e-12 or reach < abs(thigh - shank):
-        raise UnreachableTarget(f'{leg.name} foot at ({-foot_dh[1]:.3f}, {foot_dh[2]:.3f}) m '
+    y, z = foot_dh[..., 1] - hip[1], foot_dh[..., 2] - hip[2] + foot  # ankle from the hip
+    reach = np.hypot(y, z)
+    out = (reach > thigh + shank + 1e-12) | (reach < abs(thigh - shank))
+    if np.any(out):
+        bad, far = foot_dh[out][0], float(reach[out][0])
+        raise UnreachableTarget(f'{leg.name} foot at ({-bad[1]:.3f}, {bad[2]:.3f}) m '
                                 f'(forward, up of base_link) is out of reach: ankle '
-                                f'{reach:.4f} m from the hip, the leg reaches '
+                                f'{far:.4f} m from the hip, the leg reaches '
                                 f'{thigh + shank:.4f} m')
     cos_inner = (thigh ** 2 + shank ** 2 - reach ** 2) / (2.0 * thigh * shank)
     knee = np.pi - np.arccos(np.clip(cos_inner, -1.0, 1.0))
     # Thigh angle from the downward vertical (positive = backward) = ankle direction - offset.
     hip_pitch = np.arctan2(y, -z) - np.arctan2(shank * np.sin(knee), thigh + shank * np.cos(knee))
-    q = np.zeros(6)
-    q[HIP_PITCH], q[KNEE_PITCH], q[ANKLE_PITCH] = hip_pitch, knee, -(hip_pitch + knee)
+    q = np.zeros(foot_dh.shape[:-1] + (6,))
+    q[..., HIP_PITCH], q[..., KNEE_PITCH] = hip_pitch, knee
+    q[..., ANKLE_PITCH] = -(hip_pitch + knee)
     return q

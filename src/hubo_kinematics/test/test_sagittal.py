@@ -32,3 +32,16 @@ def test_refusals():
     straight = foot_position(leg, np.zeros(6))
     with pytest.raises(UnreachableTarget, match='out of reach'):
         sagittal_leg_ik(leg, straight + np.array([0.0, 0.0, -0.01]))
+
+
+def test_a_batch_of_targets_gives_each_target_its_joints():
+    leg = MODEL.leg('left')
+    straight = foot_position(leg, np.zeros(6))
+    targets = straight + np.array([[0.0, y, dz] for y in (-0.2, 0.0, 0.15) for dz in (0.03, 0.1)])
+    batch = sagittal_leg_ik(leg, targets.reshape(3, 2, 3))
+    assert batch.shape == (3, 2, 6)
+    for target, q in zip(targets, batch.reshape(-1, 6)):
+        np.testing.assert_array_equal(q, sagittal_leg_ik(leg, target))
+        assert np.linalg.norm(foot_position(leg, q) - target) < 1e-9
+    with pytest.raises(UnreachableTarget, match='out of reach'):
+        sagittal_leg_ik(leg, np.stack([targets[0], straight + [0.0, 0.0, -0.01]]))

@@ -124,10 +124,10 @@ def transition_leg_samples(model, pose, nxt, progress):
         leg = model.leg(name)
         cols = [model.joint_names.index(j) for j in leg.joint_names]
         p0, p1 = pose.feet[name], nxt.feet[name]
-        for k, s in enumerate(progress):
-            target = point_to_dh_base(p0 + s * (p1 - p0), registry.FRAME_BASE_LINK, model)
-            try:
-                q[k, cols] = sagittal_leg_ik(leg, target)
-            except KinematicsError as exc:
-                raise PlanError(f'walk {pose.name} -> {nxt.name}: {exc}') from None
+        targets = point_to_dh_base(p0 + progress[:, None] * (p1 - p0),
+                                   registry.FRAME_BASE_LINK, model)
+        try:
+            q[:, cols] = sagittal_leg_ik(leg, targets)
+        except KinematicsError as exc:
+            raise PlanError(f'walk {pose.name} -> {nxt.name}: {exc}') from None
     return q
