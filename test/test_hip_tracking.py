@@ -5,8 +5,7 @@ from hubo_description.model import load_model
 from hubo_trajectory.motions import plan_motion
 from hubo_vibration.config import DEFAULTS, loop_config, plant_defaults
 from hubo_vibration.reference import hip_joint_names
-from hubo_vibration.tracking import (deviation_summary, hip_deviation, hips_of,
-                                     swing_hip_reference)
+from hubo_vibration.tracking import deviation_summary, motion_deviations
 import numpy as np
 import pytest
 
@@ -20,10 +19,8 @@ def test_pd_tracks_better_than_the_open_loop(motion):
     assert DEFAULTS['feedforward'] == 'dynamic'
     plan = plan_motion(motion, model=MODEL)
     sample = plan.sample(np.arange(int(plan.duration / CFG.dt) + 1) * CFG.dt)
-    reference, legs = swing_hip_reference(plan.joint_names, sample.q, HIPS, CFG.dt)
-    rate, acc = (hips_of(plan.joint_names, v, HIPS, legs) for v in (sample.qd, sample.qdd))
-    with_pd = deviation_summary(hip_deviation(CFG, reference, True, rate, acc))
-    open_loop = deviation_summary(hip_deviation(CFG, reference, False))
+    with_pd, open_loop = (deviation_summary(d) for d in motion_deviations(
+        CFG, plan.joint_names, sample.q, sample.qd, sample.qdd, HIPS))
     moving = open_loop['peak'] > 1e-9                      # axes the motion moves at all
     if motion == registry.MOTION_STAND:
         assert not moving.any()

@@ -46,6 +46,11 @@ class GaitPose:
         return registry.other_leg(self.support)
 
 
+def leg_columns(model, leg_name):
+    """Return the columns of leg ``leg_name``'s joints in the model's 12-joint order."""
+    return [model.joint_names.index(name) for name in model.leg(leg_name).joint_names]
+
+
 def gait_foot_targets(model, step_length, step_height, crouch, gait=None):
     """
     Foot-tip targets per pose: list of dicts {'left': (3,), 'right': (3,)} [m], base_link.
@@ -99,9 +104,8 @@ def gait_poses(model, step_length, step_height, crouch, gait=None):
                 raise PlanError(f'{label}: {name} leg pose {np.degrees(q_leg).round(1)} deg '
                                 'leaves the joint limits')
             q_legs.append(q_leg)
-        swing = registry.other_leg(pose['support'])
-        if float(pose['swing_z']) < 0.0 or (float(pose['swing_z']) > 0.0
-                                            and not feet[swing][2] > feet[pose['support']][2]):
+        swing, swing_z = registry.other_leg(pose['support']), float(pose['swing_z'])
+        if swing_z < 0.0 or (swing_z > 0.0 and not feet[swing][2] > feet[pose['support']][2]):
             raise PlanError(f'{label}: the swing foot does not clear the ground')
         poses.append(GaitPose(name=pose['name'], support=pose['support'],
                               q=np.concatenate(q_legs), feet=feet,
@@ -121,8 +125,7 @@ def transition_leg_samples(model, pose, nxt, progress):
     progress = np.asarray(progress, dtype=float)
     q = np.empty((progress.size, len(model.joint_names)))
     for name in registry.LEGS:
-        leg = model.leg(name)
-        cols = [model.joint_names.index(j) for j in leg.joint_names]
+        leg, cols = model.leg(name), leg_columns(model, name)
         p0, p1 = pose.feet[name], nxt.feet[name]
         targets = point_to_dh_base(p0 + progress[:, None] * (p1 - p0),
                                    registry.FRAME_BASE_LINK, model)

@@ -46,7 +46,7 @@ from hubo_kinematics.ik import solve_ik
 import numpy as np
 
 from .exceptions import PlanError, UnknownMotion
-from .gait import gait_poses, transition_leg_samples
+from .gait import gait_poses, leg_columns, transition_leg_samples
 from .plan import HermiteSegment, Plan, SPLINE_PCHIP, SplineSegment
 from .settings import check_settings, default_settings
 
@@ -80,11 +80,6 @@ def joint_limits(model):
     return np.concatenate([g.lower for g in legs]), np.concatenate([g.upper for g in legs])
 
 
-def _columns(model, leg_name):
-    names = model.leg(leg_name).joint_names
-    return [model.joint_names.index(n) for n in names]
-
-
 def _check_speed(speed):
     if isinstance(speed, bool) or not isinstance(speed, (int, float, np.number)):
         raise PlanError(f'speed must be a number, got {speed!r}')
@@ -112,7 +107,7 @@ def _swing_body(model, s, interp, scale):
         if bad:
             raise PlanError(f'swing target of the {name} leg outside the joint limits: '
                             + '; '.join(bad))
-        target[_columns(model, name)] = q_leg
+        target[leg_columns(model, name)] = q_leg
     duration = s['swing.duration'] * scale
     segments = [HermiteSegment.between(zero, target, duration, interpolation=interp,
                                        label='swing out')]
@@ -183,7 +178,7 @@ def _kick_body(model, s, interp, scale):
     times, q_leg, _ = kick_ik_samples(model, s, interp)
     lower, upper = joint_limits(model)
     n = len(model.joint_names)
-    cols = _columns(model, s['kick.leg'])
+    cols = leg_columns(model, s['kick.leg'])
     path = np.zeros((times.size, n))
     path[:, cols] = q_leg
     zero = np.zeros(n)

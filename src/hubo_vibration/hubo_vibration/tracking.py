@@ -6,7 +6,8 @@ ROS. A motion's joint samples (e.g. a hubo_trajectory plan tabulated on the loop
 the swing leg's hip roll and pitch per step, chosen as the node chooses them
 (:class:`~hubo_vibration.reference.SwingLegSelector`); the sampled loops, with the PD design or
 without control (u = r), are driven by that reference from rest, and the deviation is
-theta - r [rad] per step and axis. ``bench/vibration`` prints its RMS and peak per motion.
+theta - r [rad] per step and axis (:func:`motion_deviations`). ``bench/vibration`` prints its
+RMS and peak per motion.
 """
 
 import numpy as np
@@ -17,6 +18,12 @@ from .reference import SwingLegSelector
 from .simulation import SampledLoop, simulate
 
 
+def _hip_columns(joint_names, hip_names):
+    """{leg: [roll column, pitch column]} of ``hip_names`` in ``joint_names``."""
+    names = list(joint_names)
+    return {leg: [names.index(name) for name in pair] for leg, pair in hip_names.items()}
+
+
 def swing_hip_reference(joint_names, positions, hip_names, dt, mode='auto'):
     """
     Return the swing leg's hip (roll, pitch) per sample (N, 2) [rad], and the leg per sample.
@@ -25,8 +32,7 @@ def swing_hip_reference(joint_names, positions, hip_names, dt, mode='auto'):
     ``hip_names``: {leg: (roll name, pitch name)}; ``mode``: the selector's 'auto' | leg.
     """
     positions = np.asarray(positions, dtype=float)
-    columns = {leg: [list(joint_names).index(name) for name in names]
-               for leg, names in hip_names.items()}
+    columns = _hip_columns(joint_names, hip_names)
     selector = SwingLegSelector(mode)
     reference, legs = np.empty((len(positions), len(AXES))), []
     for k, row in enumerate(positions):
@@ -40,9 +46,23 @@ def swing_hip_reference(joint_names, positions, hip_names, dt, mode='auto'):
 def hips_of(joint_names, values, hip_names, legs):
     """Return the (roll, pitch) columns of ``values`` (N, J) of leg ``legs[k]`` per row (N, 2)."""
     values = np.asarray(values, dtype=float)
-    index = {leg: [list(joint_names).index(name) for name in names]
-             for leg, names in hip_names.items()}
-    return np.array([values[k, index[leg]] for k, leg in enumerate(legs)])
+    columns = _hip_columns(joint_names, hip_names)
+    return np.array([values[k, columns[leg]] for k, leg in enumerate(legs)])
+
+
+def motion_deviations(cfg, joint_names, q, qd, qdd, hip_names):
+    """
+    Return the swing hip's deviation (N, 2) [rad] over a motion: ``(with PD, open loop)``.
+
+    ``q``, ``qd``, ``qdd`` (N, J) [rad, rad/s, rad/s^2]: the motion sampled every ``cfg.dt``
+    in ``joint_names`` order (e.g. a plan's ``sample``). The reference is the swing leg's hip as
+    the node picks it; the PD loop gets its rate and acceleration (fed forward by a 'dynamic'
+    design), the open loop u = r.
+    """
+    reference, legs = swing_hip_reference(joint_names, q, hip_names, cfg.dt)
+    rate, acceleration = (hips_of(joint_names, v, hip_names, legs) for v in (qd, qdd))
+    return (hip_deviation(cfg, reference, True, rate, acceleration),
+            hip_deviation(cfg, reference, False))
 
 
 def hip_deviation(cfg, reference, control=True, rate=None, acceleration=None):
