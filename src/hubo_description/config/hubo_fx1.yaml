@@ -68,6 +68,30 @@ links:
   - {joint: ankle_pitch, mass: 2.0,  radius: 0.05, length: 0.08,  axis: z, com: [0.0, 0.0, 0.0]}
   - {joint: ankle_roll,  mass: 5.0,  radius: 0.05, length: 0.35,  axis: x, com: [-0.175, 0.0, 0.0]}
 
+# Upper body (issue 15: whole-body balance beyond the report's fixed-base model), rigid with
+# base_link (the pelvis does not rotate in the suite's motions). The report gives no masses; these
+# are ESTIMATES, sized like the legs above from the two figures published for HUBO FX-1 (KAIST
+# Hubo Lab, 2005; ref. [1] of the report): a robot of about 150 kg that carries one rider of up
+# to 100 kg.
+#   pelvis_torso: 150 kg - 2 x 34 kg of legs = 82 kg: hip housing, seat frame, batteries and
+#     electronics, a solid box 0.35 (x) x 0.45 (y) x 0.40 (z) m centred 0.15 m above the hips.
+#   rider: the rated 100 kg (the heaviest case for the support legs), seated, a solid box
+#     0.45 x 0.45 x 0.80 m centred 0.55 m above the hips (seat about 0.35 m above the hip axis).
+# Box inertia about the COM: I_xx = m (y^2 + z^2) / 12 and so on (hubo_description.model).
+# `com` is in base_link [m] (x forward, y left, z up).
+bodies:
+  - {name: pelvis_torso, mass: 82.0,  size: [0.35, 0.45, 0.40], com: [0.0, 0.0, 0.15]}
+  - {name: rider,        mass: 100.0, size: [0.45, 0.45, 0.80], com: [0.0, 0.0, 0.55]}
+
+# Foot sole (Table 1): 230 mm wide, 350 mm long; the support area under each foot in contact is
+# this rectangle centred under the foot tip (frame 7, l_sole / r_sole), long side along base_link x
+# (the feet do not yaw in the suite's motions). A foot is in contact when its sole is within
+# contact_tolerance [m] of the ground (the lowest sole).
+sole:
+  width: 0.23
+  length: 0.35
+  contact_tolerance: 0.0005
+
 # Standard gravity [m/s^2] (9.80665, the CGPM value), entered as a base acceleration of +g along
 # frame-0 z (section E: "linear acceleration was set to g").
 gravity: 9.80665

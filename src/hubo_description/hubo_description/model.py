@@ -86,6 +86,40 @@ class LegModel:
 
 
 @dataclass(frozen=True)
+class Body:
+    """
+    A rigid body fixed to base_link (upper body, issue 15): a solid box of ``size`` (3,) [m].
+
+    ``mass`` [kg]; ``com`` (3,) [m] in base_link.
+    """
+
+    name: str
+    mass: float
+    size: np.ndarray
+    com: np.ndarray
+
+    @property
+    def inertia(self):
+        """
+        Return the inertia tensor (3, 3) [kg m^2] about the COM, base_link axes (solid box).
+
+        >>> Body('b', 12.0, np.array([1.0, 2.0, 3.0]), np.zeros(3)).inertia.diagonal().tolist()
+        [13.0, 10.0, 5.0]
+        """
+        x2, y2, z2 = np.square(self.size)
+        return np.diag([y2 + z2, x2 + z2, x2 + y2]) * self.mass / 12.0
+
+
+@dataclass(frozen=True)
+class Sole:
+    """The sole rectangle under each foot tip (Table 1) and the contact tolerance, all [m]."""
+
+    width: float
+    length: float
+    contact_tolerance: float
+
+
+@dataclass(frozen=True)
 class RobotModel:
     """Both legs plus the suite-wide constants of the model file."""
 
@@ -97,6 +131,8 @@ class RobotModel:
     vibration_plant: dict
     named_poses: dict
     source: Path
+    bodies: tuple = ()
+    sole: Sole = None
 
     def leg(self, name):
         """Return the :class:`LegModel` named ``'left'`` or ``'right'``; KeyError otherwise."""
@@ -208,6 +244,11 @@ def _load_cached(path):
                          for axis, coeffs in raw['vibration_plant'].items()},
         named_poses={k: np.array(v, dtype=float) for k, v in raw['named_poses'].items()},
         source=Path(path),
+        bodies=tuple(Body(name=b['name'], mass=float(b['mass']),
+                          size=np.array(b['size'], dtype=float),
+                          com=np.array(b['com'], dtype=float)) for b in raw.get('bodies', ())),
+        sole=Sole(**{k: float(raw['sole'][k]) for k in ('width', 'length', 'contact_tolerance')})
+        if 'sole' in raw else None,
     )
 
 
