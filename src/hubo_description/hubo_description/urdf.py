@@ -93,8 +93,7 @@ def _joint(robot, name, kind, parent, child, R, p):
     return joint
 
 
-def _cylinder_link(robot, name, mass, com, inertia, radius, length, axis):
-    link = ElementTree.SubElement(robot, 'link', name=name)
+def _inertial(link, mass, com, inertia):
     inertial = ElementTree.SubElement(link, 'inertial')
     _origin(inertial, p=com, rpy=(0.0, 0.0, 0.0))
     ElementTree.SubElement(inertial, 'mass', value=repr(float(mass)))
@@ -102,6 +101,11 @@ def _cylinder_link(robot, name, mass, com, inertia, radius, length, axis):
         key: repr(float(inertia[i, j])) for key, (i, j) in (
             ('ixx', (0, 0)), ('ixy', (0, 1)), ('ixz', (0, 2)), ('iyy', (1, 1)), ('iyz', (1, 2)),
             ('izz', (2, 2)))})
+
+
+def _cylinder_link(robot, name, mass, com, inertia, radius, length, axis):
+    link = ElementTree.SubElement(robot, 'link', name=name)
+    _inertial(link, mass, com, inertia)
     for kind in ('visual', 'collision'):
         element = ElementTree.SubElement(link, kind)
         _origin(element, p=com, rpy=_CYLINDER_RPY[axis])
@@ -125,6 +129,13 @@ def robot_urdf(model=None):
     ElementTree.SubElement(robot, 'link', name=registry.FRAME_DH_BASE)
     _joint(robot, DH_BASE_JOINT, 'fixed', registry.FRAME_BASE_LINK, registry.FRAME_DH_BASE,
            model.R_base_link_dh_base, model.p_base_link_dh_base)
+    # The upper body (issue 15): fixed to base_link, so a fixed-base model ignores it and a
+    # free-flyer model (pinocchio merges fixed links into their parent) carries it on the base.
+    for body in model.bodies:
+        _inertial(ElementTree.SubElement(robot, 'link', name=body.name), body.mass, body.com,
+                  body.inertia)
+        _joint(robot, f'{body.name}_joint', 'fixed', registry.FRAME_BASE_LINK, body.name,
+               np.eye(3), (0.0, 0.0, 0.0))
     for side in registry.LEGS:
         leg = model.leg(side)
         inertia = leg.link_inertia()
