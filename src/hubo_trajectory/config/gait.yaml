@@ -1,5 +1,6 @@
 # The six-pose gait of the "walk" motion (report section D, Fig. 6 and section E, Figs. 10-15).
-# Read by hubo_trajectory.gait; the node's walk.* parameters override the four numbers below.
+# Read by hubo_trajectory.gait; the node's walk.* parameters override the five numbers below
+# (entry_from and exit_to are read from here only).
 #
 # The report shows the six poses only as a figure (not in the text), so they are designed here:
 # a slow, human-like sagittal gait seen from the fixed hip (report section E, assumption 1: the
@@ -23,14 +24,33 @@
 # too (to under 1e-6 mm at every 1 ms sample; tested in test/test_gait.py).
 # Over a pass each foot goes +L/2 -> 0 -> -L/2 on the ground, then -L/2 -> 0 -> +L/2 in the air:
 # step_length is the distance between the feet when the support changes (poses 3/4 and 6/1).
-# The walk's ground is crouch above the stand pose's (q = 0): the blend into the walk lifts
-# both feet by crouch with the hip fixed (issue 15: not yet one ground for all motions).
+# The walk's ground is crouch above the stand pose's (q = 0). Going from stand into the walk
+# and back is a squat and a rise: both soles move together (same height, same placement; in the
+# world both feet stay put and the pelvis goes down/up by crouch), so a foot is on the ground at
+# every instant from stand to stand (hubo_trajectory.motions walk_entry / walk_exit; checked at
+# every 1 ms sample by hubo_trajectory.gait.ground_contact in test/test_ground.py):
+#   entry (played once): stand -> crouch (crouch_duration; both legs on one joint path, sole
+#     level) -> pose entry_from (the swing foot lifts, the support foot stays) -> ... -> 6 -> 1
+#   loop: pose 1 -> 2 -> ... -> 6 -> 1 (the body: what loop repeats)
+#   exit (only a walk that does not loop): pose 1 -> ... -> pose exit_to -> crouch (the swing
+#     foot lands under its hip) -> stand (crouch_duration)
+# crouch: both soles under the hips (x = 0) on the walk's ground, from the sagittal IK.
+# The entry is used when the walk starts from a rest on stand's ground: no current state, or a
+# leg resting at q = 0 (stand, the end of any motion, mid-swing or mid-kick of the other leg);
+# the blend to stand then holds that leg still. Not kept otherwise: a walk requested mid-walk
+# (or mid-swing of both legs), or any motion requested mid-walk, blends in joint space from the
+# current state straight to its start (the walk's pose 1, or q = 0), and in that blend both
+# soles leave the ground they were on (a stand requested mid-walk straightens both legs, the
+# soles end crouch below the walk's ground). Let a walk end (loop false) before another motion.
 # Picture: docs/gait_poses.png (console script gait_plot).
 
 step_length: 0.30      # m
 step_height: 0.06      # m, swing sole above the ground at mid-swing (poses 2 and 5)
 crouch: 0.06           # m, ground above the straight-leg sole height
 pose_duration: 0.5     # s, per transition (scaled by duration_scale)
+crouch_duration: 1.0   # s, stand -> crouch (the squat) and crouch -> stand (the rise)
+entry_from: 5          # the entry lifts from the crouch into this pose (1-6), then on to pose 1
+exit_to: 2             # the exit goes from pose 1 on to this pose (1-6), then to the crouch
 
 poses:
   - name: right support, left toe-off

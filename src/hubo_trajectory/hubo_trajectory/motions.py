@@ -2,8 +2,8 @@
 The four motions of the report (section E): stand, swing, kick, walk, as 12-joint plans.
 
 Each motion is a **body** (a sequence of segments that starts and ends in the same pose at rest,
-so it can loop) preceded by a **blend-in** from the robot's current state. All times are
-arguments: nothing here reads a clock.
+so it can loop) preceded by a **blend-in** from the robot's current state (the walk also has an
+entry and an exit, below). All times are arguments: nothing here reads a clock.
 
 * ``stand``: all joints zero, held for ``stand.duration`` (report Fig. 7).
 * ``swing``: joint space ("forward kinematics" style, Fig. 8): stand -> target joint angles of
@@ -20,14 +20,35 @@ arguments: nothing here reads a clock.
 * ``walk``: the six-pose gait of :mod:`hubo_trajectory.gait` (Fig. 6), pose 1 -> ... -> 6 -> 1,
   the feet on straight lines between the poses (sagittal IK every 10 ms, a C2 spline through
   it, at rest at each pose): a foot is on the ground at every instant (poses 3 and 6: both).
+  Its ground is ``walk.crouch`` above stand's, so the walk has an **entry** before its body
+  (:func:`walk_entry`: the squat stand -> crouch, both soles together, then a half step into
+  pose 1) and, when it does not loop, an **exit** after it (:func:`walk_exit`: a half step back
+  to the crouch, the rise to stand). Fixed-base view (the hip does not move, the feet move in
+  base_link; in the world the support foot stays put): a foot is on the ground at every 1 ms
+  sample from stand to stand, none below it, and the support passes through double support
+  (:func:`hubo_trajectory.gait.ground_contact`; tests in test/test_ground.py). Segment labels:
+  ``walk entry: stand -> crouch``, ``walk entry: crouch -> pose 5``, ``walk entry: pose 5 ->
+  pose 6``, ``walk entry: pose 6 -> pose 1``, the body's ``walk pose 1 -> 2`` ... ``walk pose 6
+  -> 1``, ``walk exit: pose 1 -> pose 2``, ``walk exit: pose 2 -> crouch``, ``walk exit: crouch
+  -> stand``. ``loop`` repeats the body alone (the entry is played once, like the blend).
 
-Blend-in: a Hermite segment from the current (q, qd[, qdd]) to the body's first pose at rest in
+Blend-in: a Hermite segment from the current (q, qd[, qdd]) to the first pose at rest in
 ``blend_duration`` (the cubic matches position and velocity, the quintic the acceleration too);
 if it would leave the joint limits (a fast current velocity toward a limit) it is retried with
 half and a quarter of the duration; if those leave the limits too, the robot first brakes to rest
 inside the limits (a cubic in both interpolation modes, so the quintic's acceleration jumps
 there) and then blends rest to rest. Refused only when a joint is at a limit and still moving
-toward it. No blend when the robot already rests there.
+toward it. No blend when the robot already rests there. The first pose is the body's, or for a
+motion with an entry (the walk) the entry's (stand) when there is no current state or one leg
+of it rests at its stand joints (q = 0: the robot stands on stand's ground, e.g. after any
+motion or mid-swing/mid-kick of the other leg). That leg's blend is then constant, so its foot
+stays on the ground through the blend, and the whole walk keeps the rule. Otherwise (a motion
+requested mid-walk, or the walk requested again mid-walk or mid-swing of both legs) the blend
+goes straight to the body's first pose in joint space, and **the rule is not kept there**:
+both soles leave the ground they were on (a stand requested mid-walk straightens both legs: the
+soles end ``walk.crouch`` below the walk's ground; the walk requested again blends to pose 1
+with no sole on the ground for most of the blend). ``swing`` with ``swing.legs`` both lifts
+both feet by design (the hip is fixed), so it does not keep the rule either.
 
 ``speed`` divides every duration (1.0 = nominal). Every plan is checked for NaN and against the
 joint limits on a fine time grid before it is returned: an impossible request raises
@@ -46,7 +67,8 @@ from hubo_kinematics.ik import solve_ik
 import numpy as np
 
 from .exceptions import PlanError, UnknownMotion
-from .gait import gait_poses, leg_columns, transition_leg_samples
+from .gait import (CROUCH, crouch_pose as gait_crouch_pose, entry_exit_poses, gait_poses,
+                   leg_columns, transition_leg_samples)
 from .plan import HermiteSegment, Plan, SPLINE_PCHIP, SplineSegment
 from .settings import check_settings, default_settings
 
@@ -204,31 +226,101 @@ def walk_poses(model, s):
     return gait_poses(model, s['walk.step_length'], s['walk.step_height'], s['walk.crouch'])
 
 
+def crouch_pose(model, s):
+    """Return the crouch GaitPose (both soles under the hips on the walk's ground) of ``s``."""
+    return gait_crouch_pose(model, s['walk.crouch'])
+
+
+def squat_segment(model, s, interp, scale, rise=False, label=None):
+    """
+    Build the squat stand -> crouch (with ``rise``: crouch -> stand), at rest at both ends.
+
+    One Hermite segment (cubic or quintic, ``interp``) over ``walk.crouch_duration`` *
+    ``scale`` [s], in joint space: both legs follow the same joint path (the crouch's joints are
+    the same for both legs), so both soles have one height and keep their placement at every
+    instant (in the world both feet stay put and the pelvis goes down or up by ``walk.crouch``),
+    and the sole stays level (ankle pitch = -(hip + knee pitch) along the path, as at both ends).
+    On the way the feet drift forward by under 0.05 mm (a joint path, not the IK of a vertical
+    line: near the straight leg that IK's knee angle grows as the square root of the lift, so it
+    would leave 0 at infinite speed). Reusable by any motion that goes between stand's ground
+    and the walk's.
+    """
+    q_stand, q_crouch = np.zeros(len(model.joint_names)), crouch_pose(model, s).q
+    q0, q1 = (q_crouch, q_stand) if rise else (q_stand, q_crouch)
+    label = label or (f'walk exit: {CROUCH} -> {registry.MOTION_STAND}' if rise else
+                      f'walk entry: {registry.MOTION_STAND} -> {CROUCH}')
+    return HermiteSegment.between(q0, q1, s['walk.crouch_duration'] * scale,
+                                  interpolation=interp, label=label)
+
+
+def gait_transition(model, s, pose, nxt, interp, scale, label):
+    """
+    Build the transition ``pose`` -> ``nxt`` (GaitPose): feet on straight lines, at rest at both.
+
+    Lasts ``walk.pose_duration`` * ``nxt.duration_scale`` * ``scale`` [s]; the feet in base_link
+    move on the straight lines between their targets, timed by the Hermite blend s(t); the joints
+    are the sagittal IK every ``WALK_SAMPLE_DT`` (nominal) and a C2 spline through them (zero
+    velocity at both ends), so a foot on the ground at both ends stays on it.
+    """
+    nominal = s['walk.pose_duration'] * nxt.duration_scale
+    duration = nominal * scale
+    # As many samples at every speed: the same path, only timed differently.
+    n = max(9, int(math.ceil(nominal / WALK_SAMPLE_DT)) + 1)
+    times = np.linspace(0.0, duration, n)
+    progress = hermite_evaluate(hermite_coefficients(0.0, 1.0, duration, interpolation=interp),
+                                duration, times)[0][:, 0]
+    return SplineSegment(times, transition_leg_samples(model, pose, nxt, progress), label=label)
+
+
 def _walk_body(model, s, interp, scale):
-    # Between two poses the feet move on straight lines in base_link, timed by the Hermite
-    # blend s(t), the joints from the sagittal IK of samples and a C2 spline through them
-    # (zero velocity at each pose): the support foot stays on the ground, not only at the poses.
+    # Between two poses the feet move on straight lines in base_link (gait_transition): the
+    # support foot stays on the ground, not only at the poses.
     poses = walk_poses(model, s)
-    segments = []
-    for k, pose in enumerate(poses):
-        nxt = poses[(k + 1) % len(poses)]
-        nominal = s['walk.pose_duration'] * nxt.duration_scale
-        duration = nominal * scale
-        # As many samples at every speed: the same path, only timed differently.
-        n = max(9, int(math.ceil(nominal / WALK_SAMPLE_DT)) + 1)
-        times = np.linspace(0.0, duration, n)
-        progress = hermite_evaluate(hermite_coefficients(0.0, 1.0, duration,
-                                                         interpolation=interp),
-                                    duration, times)[0][:, 0]
-        path = transition_leg_samples(model, pose, nxt, progress)
-        segments.append(SplineSegment(times, path,
-                                      label=f'walk pose {k + 1} -> {(k + 1) % 6 + 1}'))
-    return segments
+    return [gait_transition(model, s, pose, poses[(k + 1) % len(poses)], interp, scale,
+                            f'walk pose {k + 1} -> {(k + 1) % len(poses) + 1}')
+            for k, pose in enumerate(poses)]
+
+
+def walk_entry(model, s, interp, scale):
+    """
+    Segments from stand (q = 0, at rest) into the walk's loop (pose 1, at rest).
+
+    The squat stand -> crouch (:func:`squat_segment`), the swing foot's lift crouch -> pose
+    ``entry_from`` (gait.yaml; the support foot stays on the ground), then the loop's own
+    transitions on to pose 6 -> 1. Labels ``walk entry: stand -> crouch``, ``walk entry: crouch
+    -> pose 5``, ``walk entry: pose 5 -> pose 6``, ``walk entry: pose 6 -> pose 1``.
+    """
+    poses, crouch = walk_poses(model, s), crouch_pose(model, s)
+    entry, _ = entry_exit_poses()
+    path = [(CROUCH, crouch)] + [(f'pose {k}', poses[k - 1]) for k in entry + [1]]
+    return [squat_segment(model, s, interp, scale)] + [
+        gait_transition(model, s, a, b, interp, scale, f'walk entry: {na} -> {nb}')
+        for (na, a), (nb, b) in zip(path[:-1], path[1:])]
+
+
+def walk_exit(model, s, interp, scale):
+    """
+    Segments from the walk's loop (pose 1, at rest) back to stand (q = 0, at rest).
+
+    The mirror of :func:`walk_entry`: the loop's own transitions pose 1 -> ... -> ``exit_to``
+    (gait.yaml), the swing foot's landing -> crouch, the rise crouch -> stand. Labels ``walk
+    exit: pose 1 -> pose 2``, ``walk exit: pose 2 -> crouch``, ``walk exit: crouch -> stand``.
+    """
+    poses, crouch = walk_poses(model, s), crouch_pose(model, s)
+    _, exit_ = entry_exit_poses()
+    path = [(f'pose {k}', poses[k - 1]) for k in [1] + exit_] + [(CROUCH, crouch)]
+    return [gait_transition(model, s, a, b, interp, scale, f'walk exit: {na} -> {nb}')
+            for (na, a), (nb, b) in zip(path[:-1], path[1:])] + [
+        squat_segment(model, s, interp, scale, rise=True)]
 
 
 BODIES = {registry.MOTION_STAND: _stand_body, registry.MOTION_SWING: _swing_body,
           registry.MOTION_KICK: _kick_body, registry.MOTION_WALK: _walk_body}
 assert tuple(BODIES) == registry.MOTIONS
+# Played once before the body (ENTRIES, from rest at the entry's first pose) and after it when the
+# motion does not loop (EXITS): the walk's squat and rise between stand's ground and the walk's.
+ENTRIES = {registry.MOTION_WALK: walk_entry}
+EXITS = {registry.MOTION_WALK: walk_exit}
 
 
 def brake_segment(current, duration, lower, upper):
@@ -303,8 +395,10 @@ def plan_motion(name, settings=None, model=None, current=None, loop=False, speed
         name: 'stand', 'swing', 'kick' or 'walk'.
         settings: dict overriding :func:`~hubo_trajectory.settings.default_settings`.
         model: RobotModel (default :func:`load_model`).
-        current: JointState to blend from (None: start directly at the motion's first pose).
-        loop: repeat the body forever (the blend-in is played once).
+        current: JointState to blend from (None: start directly at the motion's first pose;
+            the walk's is stand, its entry first).
+        loop: repeat the body forever (the blend-in and the walk's entry are played once, a
+            walk that does not loop ends with its exit, back in stand).
         speed: playback speed factor (> 0, 1.0 = nominal): divides every duration.
 
     Errors:
@@ -322,26 +416,50 @@ def plan_motion(name, settings=None, model=None, current=None, loop=False, speed
     scale = 1.0 / _check_speed(speed)
     interp = Interpolation.parse(s['interpolation'])
     lower, upper = joint_limits(model)
+    if current is not None:
+        current = JointState(*(np.asarray(v, dtype=float)
+                               for v in (current.q, current.qd, current.qdd)))
+        n = len(model.joint_names)
+        if not all(np.all(np.isfinite(v)) and v.shape == (n,)
+                   for v in (current.q, current.qd, current.qdd)):
+            raise PlanError(f'current state must be {n} finite values per field')
     body = BODIES[name](model, s, interp, scale)
-    start = body[0].evaluate([0.0])[0][0]
+    entry = ENTRIES[name](model, s, interp, scale) if name in ENTRIES else []
+    if entry and current is not None and not _rests_a_leg_at(
+            current, entry[0].evaluate([0.0])[0][0], model, interp):
+        entry = []   # mid-motion: the joint-space blend goes to the body's start directly
+    exit_ = EXITS[name](model, s, interp, scale) if name in EXITS and not loop else []
+    start = (entry or body)[0].evaluate([0.0])[0][0]
     # Bound the plan's length before any sampling: the blend's limit check samples it on a fine
     # grid, so a tiny speed would otherwise stall the caller for seconds before being refused.
-    longest = sum(seg.duration for seg in body) + (
+    longest = sum(seg.duration for seg in entry + body + exit_) + (
         2.0 * s['blend_duration'] * scale if current is not None else 0.0)  # brake + blend
     if longest / s['plan_dt'] > MAX_PLAN_POINTS:
         raise PlanError(f'{name}: {longest:.1f} s at plan_dt {s["plan_dt"]} s exceeds '
                         f'{MAX_PLAN_POINTS} plan points; raise plan_dt or shorten the motion')
     blend = []
     if current is not None:
-        current = JointState(*(np.asarray(v, dtype=float)
-                               for v in (current.q, current.qd, current.qdd)))
-        if not all(np.all(np.isfinite(v)) and v.shape == start.shape
-                   for v in (current.q, current.qd, current.qdd)):
-            raise PlanError(f'current state must be {start.size} finite values per field')
         blend = blend_segments(current, start, s['blend_duration'] * scale, interp, lower,
                                upper)
-    segments = blend + body
+    segments = blend + entry + body + exit_
     plan = Plan(model.joint_names, segments, name=name, loop=loop,
-                loop_from=len(segments) - len(body))
+                loop_from=len(blend) + len(entry))
     plan.check(lower, upper, min(s['plan_dt'], CHECK_DT))
     return plan
+
+
+def _rests_a_leg_at(current, q, model, interp):
+    """
+    Whether a leg of ``current`` (JointState) rests at its joints of ``q`` (12,) [rad].
+
+    The blend to ``q`` then holds that leg still (a Hermite segment between equal positions at
+    rest is constant, and so is a brake from rest), so its foot stays where it is.
+    """
+    for name in registry.LEGS:
+        cols = leg_columns(model, name)
+        values = [current.q[cols] - q[cols], current.qd[cols]]
+        if interp is not Interpolation.CUBIC:     # the quintic blend matches the acceleration
+            values.append(current.qdd[cols])
+        if max(np.max(np.abs(v)) for v in values) <= REST_TOL:
+            return True
+    return False

@@ -75,6 +75,8 @@ SPECS = (
        ('gait', 'crouch')),
     _d('walk.pose_duration', '[s] time between successive gait poses', 0.05, 30.0,
        ('gait', 'pose_duration')),
+    _d('walk.crouch_duration', '[s] stand -> crouch before the walk, crouch -> stand after it',
+       0.05, 60.0, ('gait', 'crouch_duration')),
 )
 SPEC_BY_NAME = params.by_name(SPECS)
 

@@ -5,7 +5,8 @@ import importlib
 
 import pytest
 
-MODULES = ['hubo_trajectory.settings',
+MODULES = ['hubo_trajectory.gait',
+           'hubo_trajectory.settings',
            'hubo_trajectory.player',
            'hubo_trajectory.motions']
 

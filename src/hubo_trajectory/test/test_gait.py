@@ -67,7 +67,7 @@ def test_sagittal_ik_matches_forward_kinematics():
 def test_walk_follows_the_poses():
     settings = {'walk.step_length': L, 'walk.step_height': H, 'walk.crouch': CROUCH,
                 'walk.pose_duration': 0.4}
-    plan = plan_motion('walk', settings, loop=True)
+    plan = plan_motion('walk', settings, loop=True).body()   # the loop, without the entry
     poses = gait_poses(MODEL, L, H, CROUCH)
     assert len(plan.segments) == 6 and plan.duration == pytest.approx(2.4)
     for k, pose in enumerate(poses):
@@ -81,7 +81,8 @@ def test_walk_follows_the_poses():
 @pytest.mark.parametrize('interpolation', ['cubic', 'quintic'])
 def test_every_millisecond_of_the_walk_keeps_a_foot_on_the_ground(interpolation):
     """Issue 15: every segment and the loop's seam (6 -> 1), each 1 ms sample, 0.5 mm."""
-    plan = plan_motion('walk', {'interpolation': interpolation}, loop=True)
+    # The loop alone (its entry from stand, and the exit: test_ground.py).
+    plan = plan_motion('walk', {'interpolation': interpolation}, loop=True).body()
     s = default_settings()
     ground = STRAIGHT_Z + s['walk.crouch']
     t = np.arange(0.0, 2.0 * plan.duration, 1e-3)                    # two passes: the seam

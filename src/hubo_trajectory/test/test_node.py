@@ -136,7 +136,7 @@ def test_loop_republishes_the_body_each_pass(ros):
     n_plans = len(ros['plans'])
     response = ros['play']('walk', True, 4.0)
     assert response.success, response.message
-    # The plan and two bodies (passes start 1.0 s and 1.75 s after it): one period to check.
+    # The plan and two bodies (passes start after its blend or entry, then each period later).
     assert ros['wait'](lambda: len(ros['plans']) >= n_plans + 3), ros['plans'][n_plans:]
     plans = ros['plans'][n_plans:]
     assert len(plans) >= 3
