@@ -8,7 +8,7 @@ from hubo_dynamics import energy, rnea as rnea_module, rnea_codegen, robot
 from hubo_dynamics.energy import mechanical_energy
 from hubo_dynamics.leg_dynamics import DynamicsInputError, LegDynamics
 from hubo_dynamics.pinocchio_reference import build_leg_model, rnea_loop
-from hubo_dynamics.rnea import rnea, rnea_batch, rnea_fast
+from hubo_dynamics.rnea import rnea, rnea_batch, rnea_fast, rnea_general
 from hubo_dynamics.robot import rnea_robot, robot_dynamics
 import numpy as np
 import pinocchio as pin
@@ -200,3 +200,109 @@ def test_inlined_kernel_is_bit_for_bit_the_traced_one(side):
     for k in range(50):
         one = [float(a[k]) for a in args[:-1]] + [9.81]
         assert leg.kernel(*one) == plain(*one)
+
+
+# The generalised recursion: a translating base and a loaded foot (issue 15) -------------------
+
+def _leg_with_sole(model, leg_name):
+    """Pinocchio leg model (raw-YAML reference) plus its foot tip as the frame 'sole'."""
+    from hubo_description.urdf import dh_origin
+    leg = model.leg(leg_name)
+    pm = build_leg_model(leg_name)
+    R, p = dh_origin(leg.alpha[6], leg.a[6], leg.theta_offset[6], leg.d[6])
+    sole = pm.addFrame(pin.Frame('sole', pm.njoints - 1, pin.SE3(R, p), pin.FrameType.OP_FRAME))
+    return pm, sole
+
+
+@pytest.mark.parametrize('leg_name', LEGS)
+def test_general_recursion_without_motion_of_the_base_is_the_report_one(model, leg_name):
+    from hubo_kinematics.kinematics import foot_position
+    Q, QD, QDD = _samples(200, seed=31)
+    out = rnea_general(model.leg(leg_name), Q, QD, QDD, [0.0, 0.0, model.gravity])
+    assert np.max(np.abs(out.torques - rnea_batch(model.leg(leg_name), Q, QD, QDD))) < EXACT
+    assert np.max(np.abs(out.sole_position - foot_position(leg_name, Q))) < 1e-12
+    assert out.mass == pytest.approx(np.sum(model.leg(leg_name).link_mass), abs=1e-12)
+
+
+@pytest.mark.parametrize('leg_name', LEGS)
+def test_general_recursion_matches_pinocchio(model, leg_name):
+    # Per sample: gravity = minus the base acceleration (a base accelerating at B in a world
+    # without gravity is the fixed base under gravity -B), the foot's load as fext on joint 6.
+    Q, QD, QDD = _samples(100, seed=37)
+    rng = np.random.default_rng(38)
+    base = rng.uniform(-15.0, 15.0, (100, 3))
+    force, moment = rng.uniform(-800.0, 800.0, (100, 3)), rng.uniform(-100.0, 100.0, (100, 3))
+    out = rnea_general(model.leg(leg_name), Q, QD, QDD, base, force, moment)
+    pm, sole = _leg_with_sole(model, leg_name)
+    data = pm.createData()
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    last = pm.njoints - 1
+    for k in range(len(Q)):
+        pm.gravity = pin.Motion(-base[k], np.zeros(3))
+        pin.forwardKinematics(pm, data, Q[k], QD[k], QDD[k])
+        pin.updateFramePlacements(pm, data)
+        at = data.oMf[sole].translation
+        fext = [pin.Force.Zero() for _ in range(pm.njoints)]
+        at_origin = pin.Force(force[k], moment[k] + np.cross(at, force[k]))
+        fext[last] = data.oMi[last].actInv(at_origin)
+        tau = pin.rnea(pm, data, Q[k], QD[k], QDD[k], fext)
+        assert np.max(np.abs(out.torques[k] - tau)) < EXACT
+        base_wrench = data.oMi[1].act(data.f[1])             # what frame 0 exerts on link 1
+        assert np.max(np.abs(out.base_force[k] - base_wrench.linear)) < EXACT
+        assert np.max(np.abs(out.base_moment[k] - base_wrench.angular)) < EXACT
+        assert np.max(np.abs(out.sole_position[k] - at)) < 1e-12
+        assert np.max(np.abs(out.sole_velocity[k]
+                             - pin.getFrameVelocity(pm, data, sole, world).linear)) < 1e-12
+        assert np.max(np.abs(out.sole_acceleration[k] - pin.getFrameClassicalAcceleration(
+            pm, data, sole, world).linear)) < 1e-10
+        com = pin.centerOfMass(pm, data, Q[k])
+        assert np.max(np.abs(out.com[k] - com)) < 1e-12
+
+
+@pytest.mark.parametrize('leg_name', LEGS)
+def test_load_enters_as_minus_j_transpose(model, leg_name):
+    # tau = rnea - J^T (f, m): J's rows the foot tip's linear (hubo_kinematics) and angular
+    # (the joint axes) Jacobians in dh_base.
+    from hubo_kinematics.kinematics import joint_axes, position_jacobian
+    Q, QD, QDD = _samples(50, seed=41)
+    rng = np.random.default_rng(42)
+    base = rng.uniform(-5.0, 15.0, (50, 3))
+    force, moment = rng.uniform(-500.0, 500.0, (2, 50, 3))
+    leg = model.leg(leg_name)
+    free = rnea_general(leg, Q, QD, QDD, base).torques
+    loaded = rnea_general(leg, Q, QD, QDD, base, foot_force=force, foot_moment=moment).torques
+    J = position_jacobian(leg_name, Q)
+    Z = joint_axes(leg_name, Q)
+    expected = (free - np.einsum('nij,ni->nj', J, force) - np.einsum('nji,ni->nj', Z, moment))
+    assert np.max(np.abs(loaded - expected)) < EXACT
+    assert np.max(np.abs(loaded - free)) > 10.0
+
+
+@pytest.mark.parametrize('leg_name', LEGS)
+def test_general_kernel_equals_the_generic_recursion(model, leg_name):
+    dyn = LegDynamics.from_leg(model.leg(leg_name))
+    constants = rnea_module.general_constants(dyn)
+    Q, QD, QDD = _samples(64, seed=43)
+    rng = np.random.default_rng(44)
+    base, force, moment = rng.uniform(-10.0, 10.0, (3, 3, 64))
+    theta = Q.T + dyn.theta_offset[:6, None]
+    generic = rnea_module.general_recursion(constants, np.cos(theta), np.sin(theta), QD.T,
+                                            QDD.T, base, (force, moment))
+    kernel = rnea_module.general_kernel(constants, True)
+    traced = kernel(*np.cos(theta), *np.sin(theta), *QD.T, *QDD.T, *base, *force, *moment)
+    np.testing.assert_allclose(np.array(traced), np.array(generic), rtol=0, atol=1e-12)
+    assert 'for ' not in kernel.source
+    columns = (*np.cos(theta), *np.sin(theta), *QD.T, *QDD.T, *base, *force, *moment)
+    one = kernel(*[float(x[0]) for x in columns])
+    np.testing.assert_allclose(one, np.array(traced)[:, 0], rtol=0, atol=1e-12)
+
+
+def test_general_recursion_bad_inputs_raise(model):
+    leg = model.leg('left')
+    with pytest.raises(DynamicsInputError):
+        rnea_general(leg, np.zeros((3, 6)), np.zeros((3, 6)), np.zeros((3, 6)), np.zeros((2, 3)))
+    with pytest.raises(DynamicsInputError):
+        rnea_general(leg, np.zeros(6), np.zeros(6), np.zeros(6), [0.0, 0.0, np.inf])
+    with pytest.raises(DynamicsInputError):
+        rnea_general(leg, np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(3),
+                     foot_force=np.zeros(2))
