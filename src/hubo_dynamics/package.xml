@@ -11,6 +11,10 @@
   <exec_depend>hubo_description</exec_depend>
   <exec_depend>hubo_common</exec_depend>
   <exec_depend>hubo_kinematics</exec_depend>
+  <exec_depend>hubo_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
@@ -20,8 +24,8 @@
   <test_depend>ament_pep257</test_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>pinocchio</test_depend>
+  <test_depend>hubo_trajectory</test_depend>
   <test_depend>python3-yaml</test_depend>
-  <test_depend>builtin_interfaces</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

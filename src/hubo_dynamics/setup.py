@@ -25,6 +25,7 @@ setup(
     entry_points={
         'console_scripts': [
             'dynamics_node = hubo_dynamics.node:main',
+            'balance_node = hubo_dynamics.balance_node:main',
         ],
     },
 )

@@ -3,15 +3,19 @@ project(hubo_interfaces)
 
 find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
+find_package(builtin_interfaces REQUIRED)
 find_package(geometry_msgs REQUIRED)
+find_package(std_msgs REQUIRED)
 find_package(trajectory_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/Balance.msg"
+  "msg/BalancePlan.msg"
   "srv/ComputeFK.srv"
   "srv/SolveIK.srv"
   "srv/PlayMotion.srv"
   "srv/InjectDisturbance.srv"
-  DEPENDENCIES geometry_msgs trajectory_msgs
+  DEPENDENCIES builtin_interfaces geometry_msgs std_msgs trajectory_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

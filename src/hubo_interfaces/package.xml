@@ -3,14 +3,16 @@
 <package format="3">
   <name>hubo_interfaces</name>
   <version>0.1.0</version>
-  <description>Service definitions of the HUBO FX-1 kinematics and dynamics suite.</description>
+  <description>Service and message definitions of the HUBO FX-1 kinematics and dynamics suite.</description>
   <maintainer email="maintainer@example.com">hubo_ws maintainers</maintainer>
   <license>Apache-2.0</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
 
+  <depend>builtin_interfaces</depend>
   <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
   <depend>trajectory_msgs</depend>
 
   <exec_depend>rosidl_default_runtime</exec_depend>

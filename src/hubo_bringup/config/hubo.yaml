@@ -24,6 +24,11 @@ hubo_vibration:
     control_enabled: true     # PD loop on (/hubo/vibration/state); open loop is published too
     swing_leg: auto           # the leg whose hip moves most
 
+hubo_balance:
+  ros__parameters:
+    use_sim_time: false
+    acceleration_source: auto # as hubo_dynamics
+
 hubo_recorder:
   ros__parameters:
     flush_period: 0.5         # [s] between flushes of the bag to disk

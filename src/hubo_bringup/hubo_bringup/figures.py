@@ -11,6 +11,7 @@ the IK demonstration (Fig. 5) is computed by :func:`hubo_kinematics.demo.ik_demo
 
 from hubo_description import registry
 from hubo_description.frames import point_from_dh_base
+from hubo_dynamics.balance_plot import plot_loaded_torques, plot_zmp_path
 from hubo_kinematics.demo import ik_demo
 from hubo_kinematics.kinematics import foot_position
 from hubo_kinematics.workspace import plot_workspace
@@ -157,6 +158,50 @@ def fig_walk_poses(rec, model, out):
     axes.flat[0].legend(fontsize=7)
     fig.suptitle('Left-leg joint torques for each pose of the walk (report Figs. 10-15)')
     return _save(fig, out / 'walk_poses.png')
+
+
+def _balance_plans_by_motion(rec):
+    """``{motion: balance plan}``: per motion its gait alone when it looped (the later plans)."""
+    by_name = {}
+    for plan in sorted(rec.balance_plans, key=lambda p: p['recv']):
+        by_name.setdefault(plan['name'], []).append(plan)
+    return {name: plans[1] if len(plans) > 1 else plans[0] for name, plans in by_name.items()}
+
+
+def fig_balance(rec, model, out):
+    """Draw the ZMP path over the footprints of each walk, and the ZMP margin over plan time."""
+    plans = _balance_plans_by_motion(rec)
+    walks = [dict(plan, label=f'"{name}" (one pass)') for name, plan in plans.items()
+             if name.startswith(registry.MOTION_WALK) and len(plan['times'])]
+    if not walks:
+        return None
+    return plot_zmp_path(out / 'zmp_footprints.png', walks,
+                         (model.sole.length, model.sole.width),
+                         'Zero moment point of the walk over its footprints (/hubo/balance_plan; '
+                         'pelvis upright, support foot at rest)')
+
+
+def fig_loaded_torques(rec, model, out):
+    """Draw the support-loaded joint torques next to the report's hanging-leg ones (walk)."""
+    loaded = rec.stream(registry.LOADED_TORQUES)
+    hanging = rec.stream(registry.JOINT_TORQUES)
+    walks = [w for w in rec.motion_windows() if w[0] == registry.MOTION_WALK]
+    if loaded is None or hanging is None or not walks:
+        return None
+    _, start, end, _ = walks[0]
+    t = loaded.times - rec.t0
+    sel = (t >= start) & (t <= end)
+    if not np.any(sel):
+        return None
+    names = list(model.joint_names)
+    tau_loaded = loaded.array('effort', names)[sel]
+    th = hanging.times - rec.t0
+    tau_hanging = np.stack([np.interp(t[sel], th, col) for col in
+                            hanging.array('effort', names).T], axis=1)
+    return plot_loaded_torques(out / 'loaded_torques_walk.png', t[sel] - start, names,
+                               tau_loaded, tau_hanging,
+                               'Joint torques of the walk with the body on the support legs '
+                               "(/hubo/loaded_torques) and of the report's hanging legs")
 
 
 def _axis_series(stream, js, axis):

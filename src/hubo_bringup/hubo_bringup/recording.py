@@ -40,6 +40,32 @@ def _plan(msg, t_ns):
             'effort': _points(msg, 'effort')}
 
 
+def _xyz(points):
+    return np.array([[p.x, p.y, p.z] for p in points], dtype=float).reshape(-1, 3)
+
+
+def _balance_plan(msg, t_ns):
+    """
+    Decode a hubo_interfaces/BalancePlan into arrays in the WORLD frame (floor z = 0).
+
+    Keys: ``t`` start stamp [s], ``recv`` [s], ``name``, ``times`` (N,) [s], ``zmp``, ``com``
+    (N, 3), ``soles`` (N, 2, 3), ``contact`` (N, 2) bool, ``margin`` (N,) [m]: the base_link
+    values of each sample shifted by the pelvis's world position.
+    """
+    base = _xyz(msg.base_position)
+    samples = msg.samples
+    soles = np.stack([_xyz([s.left_sole for s in samples]), _xyz([s.right_sole for s in samples])],
+                     axis=1) if samples else np.zeros((0, 2, 3))
+    return {'t': _stamp(msg.header, t_ns), 'recv': t_ns * 1e-9, 'name': msg.motion,
+            'times': np.array([_duration(d) for d in msg.time_from_start]),
+            'zmp': _xyz([s.zmp for s in samples]) + base,
+            'com': _xyz([s.com for s in samples]) + base,
+            'soles': soles + base[:, None, :],
+            'contact': np.array([[s.left_contact, s.right_contact] for s in samples],
+                                dtype=bool).reshape(-1, 2),
+            'margin': np.array([s.zmp_margin for s in samples], dtype=float)}
+
+
 class Stream:
     """A JointState topic as arrays: t (N,) [s], names, position/velocity/effort (N, J)."""
 
@@ -84,6 +110,7 @@ class Recording:
         self.streams = {}
         self.plans = []
         self.torque_plans = []
+        self.balance_plans = []
         self.events = []
         for topic, t_ns, msg in read_messages(self.bag):
             if topic == registry.BRINGUP_MOTION:
@@ -91,6 +118,8 @@ class Recording:
             elif topic in (registry.TRAJECTORY, registry.TRAJECTORY_TORQUES):
                 plans = self.plans if topic == registry.TRAJECTORY else self.torque_plans
                 plans.append(_plan(msg, t_ns))
+            elif topic == registry.BALANCE_PLAN:
+                self.balance_plans.append(_balance_plan(msg, t_ns))
             elif hasattr(msg, 'name') and hasattr(msg, 'position'):
                 self.streams.setdefault(topic, Stream()).add(_stamp(msg.header, t_ns), msg)
         js = self.streams.get(registry.JOINT_STATES)

@@ -52,7 +52,9 @@ def write_report(bag, out, direct=True, ik_start_q=None):
              ('foot positions', lambda: figures.fig_foot_positions(rec, model, out)),
              ('torques', lambda: figures.fig_torques_per_motion(rec, model, out)),
              ('walk poses', lambda: figures.fig_walk_poses(rec, model, out)),
-             ('vibration', lambda: figures.fig_vibration(rec, out))]
+             ('vibration', lambda: figures.fig_vibration(rec, out)),
+             ('balance', lambda: figures.fig_balance(rec, model, out)),
+             ('loaded torques', lambda: figures.fig_loaded_torques(rec, model, out))]
     if direct:
         steps += [('workspace', lambda: figures.fig_workspace(out)),
                   ('IK demonstration', lambda: figures.fig_ik_demo(model, out, ik_start_q))]

@@ -42,6 +42,8 @@ NODES = {
     'vibration': NodeInfo('vibration', registry.NODE_VIBRATION, 'hubo_vibration.node',
                           (registry.INJECT_DISTURBANCE,),
                           (registry.VIBRATION_STATE, registry.VIBRATION_OPEN_LOOP)),
+    'balance': NodeInfo('balance', registry.NODE_BALANCE, 'hubo_dynamics.balance_node', (),
+                        (registry.BALANCE, registry.LOADED_TORQUES)),
 }
 RECORDER = NodeInfo('recorder', registry.NODE_RECORDER, 'hubo_bringup.recorder', ())
 DASHBOARD = NodeInfo('dashboard', registry.NODE_DASHBOARD, 'hubo_dashboard.node', ())
@@ -64,6 +66,9 @@ TOPICS = (
     TopicInfo(registry.JOINT_TORQUES, 'sensor_msgs/msg/JointState'),
     TopicInfo(registry.VIBRATION_STATE, 'sensor_msgs/msg/JointState'),
     TopicInfo(registry.VIBRATION_OPEN_LOOP, 'sensor_msgs/msg/JointState'),
+    TopicInfo(registry.BALANCE, 'hubo_interfaces/msg/Balance'),
+    TopicInfo(registry.BALANCE_PLAN, 'hubo_interfaces/msg/BalancePlan', latched=True),
+    TopicInfo(registry.LOADED_TORQUES, 'sensor_msgs/msg/JointState'),
     TopicInfo(registry.BRINGUP_MOTION, 'std_msgs/msg/String', latched=True),
 )
 # Published by hubo-bringup at every /hubo/play_motion request it makes: the motion's name.
@@ -75,7 +80,7 @@ def select_nodes(only=None, without=None):
     """
     Node keys to start, in the suite's order, from ``--only`` / ``--without`` lists.
 
-    >>> select_nodes(without=['vibration'])
+    >>> select_nodes(without=['vibration', 'balance'])
     ['kinematics', 'trajectory', 'dynamics']
     >>> select_nodes(only=['dynamics', 'trajectory'])
     ['trajectory', 'dynamics']

@@ -8,6 +8,7 @@ Usage: ``python standin_node.py ROLE [--ros-args ...]`` or ``python -m standin_n
 - ``trajectory``: ``/joint_states`` (12 joints, 200 Hz), a transient-local ``/hubo/trajectory``
   plan and the ``/hubo/play_motion`` service;
 - ``dynamics``: ``/hubo/joint_torques``;
+- ``balance``: ``/hubo/balance`` and ``/hubo/loaded_torques``;
 - ``vibration``: ``/hubo/vibration/state``, ``open_loop`` and the disturbance service;
 - ``kinematics``: the two kinematics services;
 - ``crash``: prints a line and exits 3 after ``CRASH_AFTER`` seconds.
@@ -36,6 +37,7 @@ def main(placeholder=None):
             time.sleep(0.05)
 
     from hubo_common.ros import PLAN_QOS, run_node, STREAM_QOS
+    from hubo_interfaces.msg import Balance
     from hubo_interfaces.srv import ComputeFK, InjectDisturbance, PlayMotion, SolveIK
     import rclpy.node
     from sensor_msgs.msg import JointState
@@ -56,6 +58,10 @@ def main(placeholder=None):
                 self.publish_plan()
             elif role == 'dynamics':
                 self.tq = self.create_publisher(JointState, registry.JOINT_TORQUES, STREAM_QOS)
+                self.create_timer(0.005, self.tick)
+            elif role == 'balance':
+                self.bal = self.create_publisher(Balance, registry.BALANCE, STREAM_QOS)
+                self.tq = self.create_publisher(JointState, registry.LOADED_TORQUES, STREAM_QOS)
                 self.create_timer(0.005, self.tick)
             elif role == 'vibration':
                 self.vs = self.create_publisher(JointState, registry.VIBRATION_STATE, STREAM_QOS)
@@ -93,9 +99,11 @@ def main(placeholder=None):
                 msg.position = [0.01 * t] * 12
                 msg.velocity = [0.01] * 12
                 self.js.publish(msg)
-            elif role == 'dynamics':
+            elif role in ('dynamics', 'balance'):
                 msg.effort = [t] * 12
                 self.tq.publish(msg)
+                if role == 'balance':
+                    self.bal.publish(Balance(header=msg.header))
             elif role == 'vibration':
                 msg.name = ['l_hip_roll', 'l_hip_pitch']
                 msg.position = [0.0, 0.0]

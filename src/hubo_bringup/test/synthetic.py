@@ -41,6 +41,38 @@ def plan(store, t, joint_names, times, positions, velocities, motion):
     return Traj(_header(store, t, motion), list(joint_names), points)
 
 
+def balance(store, t, k, n):
+    """Build the hubo_interfaces/Balance of sample ``k`` of ``n`` (the ZMP sways side to side)."""
+    T = store.types
+    Point, Vector3 = T['geometry_msgs/msg/Point'], T['geometry_msgs/msg/Vector3']
+    Wrench = T['geometry_msgs/msg/Wrench']
+    y = 0.1 * np.sin(2.0 * np.pi * k / n)
+    ground = -1.2
+    return T['hubo_interfaces/msg/Balance'](
+        header=_header(store, t, registry.FRAME_BASE_LINK), com=Point(0.0, y, 0.1),
+        contact_wrench=Wrench(Vector3(0.0, 0.0, 2450.0), Vector3(0.0, 0.0, 0.0)),
+        zmp=Point(0.0, y, ground), ground_height=ground, zmp_margin=0.1 - abs(y) / 2,
+        left_contact=bool(y > -0.05), right_contact=bool(y < 0.05),
+        left_sole=Point(0.0, 0.125, ground), right_sole=Point(0.0, -0.125, ground),
+        support_polygon=[Point(x, yy, ground) for x, yy in
+                         ((-0.175, -0.24), (0.175, -0.24), (0.175, 0.24), (-0.175, 0.24))],
+        base_velocity=Vector3(0.0, 0.0, 0.0), base_acceleration=Vector3(0.0, 0.0, 0.0))
+
+
+def balance_plan(store, t, times, motion):
+    """Build a hubo_interfaces/BalancePlan of the plan ``times`` [s] (the pelvis walks 0.2 m/s)."""
+    T = store.types
+    Duration, Point = T['builtin_interfaces/msg/Duration'], T['geometry_msgs/msg/Point']
+    samples = [balance(store, t, k, len(times)) for k in range(len(times))]
+    margins = [b.zmp_margin for b in samples]
+    k_min = int(np.argmin(margins))
+    return T['hubo_interfaces/msg/BalancePlan'](
+        header=_header(store, t, registry.FRAME_BASE_LINK), motion=motion,
+        time_from_start=[Duration(int(tk), int(round((tk - int(tk)) * 1e9))) for tk in times],
+        samples=samples, base_position=[Point(0.2 * tk, 0.0, 1.2) for tk in times],
+        min_zmp_margin=margins[k_min], min_zmp_margin_time=float(times[k_min]))
+
+
 def q_of(t):
     """Joint angles (N, 12) [rad] of the synthetic walk: smooth, inside every limit."""
     t = np.atleast_1d(t)
@@ -53,7 +85,7 @@ def q_of(t):
 
 def write_bag(path, duration=4.0, store=None, events=False):
     """Write ``duration`` [s] of every suite topic; return the number of messages per topic."""
-    store = store or make_typestore()
+    store = store or make_typestore(['hubo_interfaces/msg/BalancePlan'])
     jn = names()
     counts = {}
     latched = qos(transient_local=True, depth=1)
@@ -72,6 +104,8 @@ def write_bag(path, duration=4.0, store=None, events=False):
         v[1:-1:2] = 0.1                     # zero velocity at t = 0, 1, 2, ... (pose boundaries)
         put(registry.TRAJECTORY, 'trajectory_msgs/msg/JointTrajectory',
             plan(store, 0.0, jn, times, q, v, 'walk'), 0.0, [latched])
+        put(registry.BALANCE_PLAN, 'hubo_interfaces/msg/BalancePlan',
+            balance_plan(store, 0.0, times, 'walk'), 0.0, [latched])
         put(registry.TRAJECTORY, 'trajectory_msgs/msg/JointTrajectory',
             plan(store, duration / 2, jn, times[:3], q[:3], v[:3], 'stand'),
             duration / 2)
@@ -82,6 +116,10 @@ def write_bag(path, duration=4.0, store=None, events=False):
                 joint_state(store, t, jn, qk, np.zeros(12)), t, [qos(depth=1000)])
             put(registry.JOINT_TORQUES, 'sensor_msgs/msg/JointState',
                 joint_state(store, t, jn, qk, np.zeros(12), 10.0 * qk), t)
+            put(registry.LOADED_TORQUES, 'sensor_msgs/msg/JointState',
+                joint_state(store, t, jn, qk, np.zeros(12), 20.0 * qk), t)
+            put(registry.BALANCE, 'hubo_interfaces/msg/Balance',
+                balance(store, t, k, int(duration * RATE_HZ)), t)
             hip = ['l_hip_roll', 'l_hip_pitch']
             decay = np.exp(-5.0 * t) * 0.01
             put(registry.VIBRATION_STATE, 'sensor_msgs/msg/JointState',

@@ -8,8 +8,9 @@ from hubo_bringup.bag import (bag_summary, BagWriter, make_typestore, qos, read_
                               register_type)
 from hubo_bringup.recording import Recording
 from hubo_bringup.report import write_report
-from hubo_bringup.segments import pose_boundaries
+from hubo_bringup.segments import gait_plan, pose_boundaries, pose_transitions
 from hubo_description import registry
+from hubo_trajectory.motions import plan_motion
 import numpy as np
 import pytest
 from synthetic import joint_state, names, write_bag
@@ -104,6 +105,21 @@ def test_pose_boundaries_of_a_hold_and_two_segments():
     assert pose_boundaries(t, v) == [0.0, 1.0, 1.5, 2.5]
 
 
+@pytest.mark.parametrize('loop', [False, True])
+def test_pose_transitions_are_the_walk_body_without_its_entry_and_exit(loop):
+    plan = plan_motion('walk', loop=loop)
+    table = plan.tabulate(0.005)                             # as published on /hubo/trajectory
+    recorded = [{'time': table.t, 'position': table.q, 'velocity': table.qd}]
+    if loop:
+        body = plan.body().tabulate(0.005)                   # the later passes' plans
+        recorded.append({'time': body.t, 'position': body.q, 'velocity': body.qd})
+    body_start = plan.starts[plan.loop_from] if not loop else 0.0
+    bounds = plan.boundaries[plan.loop_from:plan.loop_from + 7] - plan.starts[plan.loop_from]
+    expected = [(body_start + a, body_start + b) for a, b in zip(bounds[:-1], bounds[1:])]
+    assert np.allclose(pose_transitions(gait_plan(recorded)), expected, atol=1e-9)
+    assert np.allclose(pose_transitions(recorded[0])[-1][1], plan.boundaries[plan.loop_from + 6])
+
+
 @pytest.mark.parametrize('events', [False, True])
 def test_motion_windows_from_plans_or_events(tmp_path, events):
     path = tmp_path / 'bag'
@@ -120,7 +136,7 @@ def test_report_on_a_synthetic_bag(tmp_path):
     index = write_report(path, out)
     expected = ['joint_angles.png', 'foot_positions.png', 'torques_0_walk.png',
                 'torques_1_stand.png', 'walk_poses.png', 'vibration.png', 'workspace.png',
-                'ik_demo.png']
+                'ik_demo.png', 'zmp_footprints.png', 'loaded_torques_walk.png']
     text = index.read_text()
     for name in expected:
         png = out / name

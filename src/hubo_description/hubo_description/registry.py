@@ -21,6 +21,9 @@ BRINGUP_MOTION = '/hubo/bringup/motion'         # std_msgs/String, the motion be
 RECORDER_STATUS = '/hubo/recorder/status'       # std_msgs/String, the bag recorder's progress
 CLOCK = '/clock'                                # rosgraph_msgs/Clock (use_sim_time)
 ROBOT_DESCRIPTION = '/robot_description'        # std_msgs/String, the URDF (transient local)
+BALANCE = '/hubo/balance'                       # hubo_interfaces/Balance, per joint-state sample
+BALANCE_PLAN = '/hubo/balance_plan'             # hubo_interfaces/BalancePlan, per plan
+LOADED_TORQUES = '/hubo/loaded_torques'         # JointState, effort = support-loaded torques
 
 # Services.
 COMPUTE_FK = '/hubo/compute_fk'                 # hubo_interfaces/srv/ComputeFK
@@ -35,6 +38,7 @@ NODE_DYNAMICS = 'hubo_dynamics'
 NODE_VIBRATION = 'hubo_vibration'
 NODE_RECORDER = 'hubo_recorder'
 NODE_DASHBOARD = 'hubo_dashboard'
+NODE_BALANCE = 'hubo_balance'
 
 # Legs, in the order of every per-leg array and of JointState.name (left leg first).
 LEG_LEFT = 'left'
