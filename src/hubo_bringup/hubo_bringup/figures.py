@@ -19,7 +19,7 @@ from hubo_vibration.plant import AXES as HIP_AXES
 from hubo_vibration.plot import HipTrace, plot_hip_traces
 import numpy as np
 
-from .segments import gait_plan, pose_transitions
+from .segments import EVENT_SLACK_S, gait_plan, pose_transitions
 
 WORKSPACE_SAMPLES = 4000                # foot positions drawn per leg in workspace.png
 WORKSPACE_SEED = 0
@@ -161,11 +161,19 @@ def fig_walk_poses(rec, model, out):
 
 
 def _balance_plans_by_motion(rec):
-    """``{motion: balance plan}``: per motion its gait alone when it looped (the later plans)."""
-    by_name = {}
-    for plan in sorted(rec.balance_plans, key=lambda p: p['recv']):
-        by_name.setdefault(plan['name'], []).append(plan)
-    return {name: plans[1] if len(plans) > 1 else plans[0] for name, plans in by_name.items()}
+    """
+    ``{motion: balance plan}``: the balance of each motion window's plan.
+
+    A balance plan belongs to the window it arrived in (it follows its /hubo/trajectory plan by
+    the balance node's computing time); of a looping motion the later ones (its gait alone).
+    """
+    out = {}
+    for name, start, end, _ in rec.motion_windows():
+        mine = [p for p in sorted(rec.balance_plans, key=lambda p: p['recv'])
+                if start - EVENT_SLACK_S <= p['recv'] - rec.t0 < end]
+        if mine:
+            out[name] = mine[1] if len(mine) > 1 else mine[0]
+    return out
 
 
 def fig_balance(rec, model, out):

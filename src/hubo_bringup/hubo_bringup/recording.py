@@ -48,7 +48,7 @@ def _balance_plan(msg, t_ns):
     """
     Decode a hubo_interfaces/BalancePlan into arrays in the WORLD frame (floor z = 0).
 
-    Keys: ``t`` start stamp [s], ``recv`` [s], ``name``, ``times`` (N,) [s], ``zmp``, ``com``
+    Keys: ``t`` start stamp [s], ``recv`` [s], ``times`` (N,) [s], ``zmp``, ``com``
     (N, 3), ``soles`` (N, 2, 3), ``contact`` (N, 2) bool, ``margin`` (N,) [m]: the base_link
     values of each sample shifted by the pelvis's world position.
     """
@@ -56,7 +56,7 @@ def _balance_plan(msg, t_ns):
     samples = msg.samples
     soles = np.stack([_xyz([s.left_sole for s in samples]), _xyz([s.right_sole for s in samples])],
                      axis=1) if samples else np.zeros((0, 2, 3))
-    return {'t': _stamp(msg.header, t_ns), 'recv': t_ns * 1e-9, 'name': msg.motion,
+    return {'t': _stamp(msg.header, t_ns), 'recv': t_ns * 1e-9,
             'times': np.array([_duration(d) for d in msg.time_from_start]),
             'zmp': _xyz([s.zmp for s in samples]) + base,
             'com': _xyz([s.com for s in samples]) + base,

@@ -98,12 +98,12 @@ def select_nodes(only=None, without=None):
 
 def parse_motions(text):
     """
-    Motion names from a comma-separated list; ``all`` = stand, swing, kick, walk.
+    Motion names from a comma-separated list; ``all`` = stand, swing, kick, walk, walk_balanced.
 
     >>> parse_motions('walk')
     ['walk']
     >>> parse_motions('all')
-    ['stand', 'swing', 'kick', 'walk']
+    ['stand', 'swing', 'kick', 'walk', 'walk_balanced']
     """
     names = [m.strip() for m in str(text).split(',') if m.strip()]
     if names == ['all']:

@@ -59,7 +59,7 @@ def balance(store, t, k, n):
         base_velocity=Vector3(0.0, 0.0, 0.0), base_acceleration=Vector3(0.0, 0.0, 0.0))
 
 
-def balance_plan(store, t, times, motion):
+def balance_plan(store, t, times):
     """Build a hubo_interfaces/BalancePlan of the plan ``times`` [s] (the pelvis walks 0.2 m/s)."""
     T = store.types
     Duration, Point = T['builtin_interfaces/msg/Duration'], T['geometry_msgs/msg/Point']
@@ -67,7 +67,7 @@ def balance_plan(store, t, times, motion):
     margins = [b.zmp_margin for b in samples]
     k_min = int(np.argmin(margins))
     return T['hubo_interfaces/msg/BalancePlan'](
-        header=_header(store, t, registry.FRAME_BASE_LINK), motion=motion,
+        header=_header(store, t, registry.FRAME_BASE_LINK),
         time_from_start=[Duration(int(tk), int(round((tk - int(tk)) * 1e9))) for tk in times],
         samples=samples, base_position=[Point(0.2 * tk, 0.0, 1.2) for tk in times],
         min_zmp_margin=margins[k_min], min_zmp_margin_time=float(times[k_min]))
@@ -105,7 +105,7 @@ def write_bag(path, duration=4.0, store=None, events=False):
         put(registry.TRAJECTORY, 'trajectory_msgs/msg/JointTrajectory',
             plan(store, 0.0, jn, times, q, v, 'walk'), 0.0, [latched])
         put(registry.BALANCE_PLAN, 'hubo_interfaces/msg/BalancePlan',
-            balance_plan(store, 0.0, times, 'walk'), 0.0, [latched])
+            balance_plan(store, 0.0, times), 0.0, [latched])
         put(registry.TRAJECTORY, 'trajectory_msgs/msg/JointTrajectory',
             plan(store, duration / 2, jn, times[:3], q[:3], v[:3], 'stand'),
             duration / 2)

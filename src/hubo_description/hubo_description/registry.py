@@ -6,8 +6,10 @@ These strings are the public contract that users and other nodes rely on (the RE
 them from here; the joint names come from the model file (``load_model().leg(name).joint_names``,
 ``l_*``/``r_*``). Pure Python, no ROS import.
 
->>> JOINT_STATES, COMPUTE_FK, LEGS, MOTIONS
-('/joint_states', '/hubo/compute_fk', ('left', 'right'), ('stand', 'swing', 'kick', 'walk'))
+>>> JOINT_STATES, COMPUTE_FK, LEGS
+('/joint_states', '/hubo/compute_fk', ('left', 'right'))
+>>> MOTIONS
+('stand', 'swing', 'kick', 'walk', 'walk_balanced')
 """
 
 # Topics.
@@ -67,4 +69,5 @@ MOTION_STAND = 'stand'
 MOTION_SWING = 'swing'
 MOTION_KICK = 'kick'
 MOTION_WALK = 'walk'
-MOTIONS = (MOTION_STAND, MOTION_SWING, MOTION_KICK, MOTION_WALK)
+MOTION_WALK_BALANCED = 'walk_balanced'   # issue 15: the pelvis over the support foot, ZMP inside
+MOTIONS = (MOTION_STAND, MOTION_SWING, MOTION_KICK, MOTION_WALK, MOTION_WALK_BALANCED)

@@ -12,10 +12,14 @@ the model's joint order [rad, rad/s, rad/s^2]:
   them; points are in base_link [m];
 * soles: the foot tips (DH frame 7, ``l_sole``/``r_sole``) of both legs; ground: the z of the
   lowest sole; contact: the soles within ``model.sole.contact_tolerance`` of the ground;
-* anchor: of the feet in contact, the one whose sole moves slower in base_link (speeds within
-  :data:`SPEED_TIE` m/s are a tie, which goes to the left foot) is at rest in the world, so the
-  base's world velocity and acceleration are minus that sole's velocity and classical
-  acceleration in base_link (``base_velocity``, ``base_acceleration``; angular velocity zero);
+* anchor: of the feet in contact, the lower one (a landing foot touches down last: until its
+  sole is as low as the support sole, within :data:`HEIGHT_TIE` m, it is still moving in the
+  world); of soles as low, the one with the smaller upward acceleration in base_link (the other
+  one is lifting off, or still braking its landing; :data:`ACCELERATION_TIE`), then the one
+  that moves slower in base_link (:data:`SPEED_TIE`), then the left foot, is at rest in the
+  world, so the base's world velocity and acceleration are minus that sole's velocity and
+  classical acceleration in base_link (``base_velocity``, ``base_acceleration``; angular
+  velocity zero);
 * whole-body Newton-Euler: each leg's recursion (:func:`hubo_dynamics.rnea.rnea_general`) with
   the base acceleration ``a_b + g z`` (gravity as a base acceleration, as in the report) gives
   the wrench the pelvis exerts on the leg; the bodies need the force ``m (a_b + g z)`` and the
@@ -62,6 +66,8 @@ import numpy as np
 from .leg_dynamics import DynamicsInputError, LegDynamics, N_LINKS
 from .rnea import general_constants, general_kernel, rnea_general
 
+HEIGHT_TIE = 1e-7       # [m] soles closer in height than this are equally low for the anchor
+ACCELERATION_TIE = 1e-6  # [m/s^2] upward sole accelerations closer than this are a tie
 SPEED_TIE = 1e-9        # [m/s] sole speeds closer than this are a tie for the anchor (-> left)
 LEFT, RIGHT = registry.LEGS.index(registry.LEG_LEFT), registry.LEGS.index(registry.LEG_RIGHT)
 
@@ -325,8 +331,14 @@ def balance_samples(model, Q, QD, QDD):
     ground = np.min(heights, axis=1)
     contact = heights - ground[:, None] <= c.contact_tolerance
     speed = np.linalg.norm(sole_velocity, axis=2)
+    right_lower = heights[:, RIGHT] < heights[:, LEFT] - HEIGHT_TIE
+    as_low = np.abs(heights[:, RIGHT] - heights[:, LEFT]) <= HEIGHT_TIE
+    up_acc = sole_acceleration[:, :, 2]
+    right_stays = up_acc[:, RIGHT] < up_acc[:, LEFT] - ACCELERATION_TIE
+    as_still = np.abs(up_acc[:, RIGHT] - up_acc[:, LEFT]) <= ACCELERATION_TIE
     right_slower = speed[:, RIGHT] < speed[:, LEFT] - SPEED_TIE
-    anchor = np.where(contact[:, RIGHT] & (~contact[:, LEFT] | right_slower), RIGHT, LEFT)
+    anchor = np.where(right_lower | (as_low & (right_stays | (as_still & right_slower))),
+                      RIGHT, LEFT)
     rows = np.arange(n)
     base_velocity = -sole_velocity[rows, anchor]
     base_acceleration = -sole_acceleration[rows, anchor]
@@ -418,8 +430,11 @@ def balance_sample(model, q, qd, qdd):
     ground = min(sole[2] for sole in soles)
     contact = [sole[2] - ground <= c.contact_tolerance for sole in soles]
     speed = [math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) for v in velocity]
-    anchor = RIGHT if contact[RIGHT] and (not contact[LEFT]
-                                          or speed[RIGHT] < speed[LEFT] - SPEED_TIE) else LEFT
+    dz = soles[RIGHT][2] - soles[LEFT][2]
+    daz = acceleration[RIGHT][2] - acceleration[LEFT][2]
+    anchor = RIGHT if dz < -HEIGHT_TIE or (abs(dz) <= HEIGHT_TIE and (
+        daz < -ACCELERATION_TIE or (abs(daz) <= ACCELERATION_TIE
+                                    and speed[RIGHT] < speed[LEFT] - SPEED_TIE))) else LEFT
     base_velocity = tuple(-v for v in velocity[anchor])
     base_acceleration = tuple(-a for a in acceleration[anchor])
     lift = (base_acceleration[0], base_acceleration[1], base_acceleration[2] + g)

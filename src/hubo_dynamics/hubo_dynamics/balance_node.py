@@ -71,14 +71,14 @@ def balance_message(model, balance, k, header):
     return msg
 
 
-def balance_plan_message(model, times, balance, header, motion):
+def balance_plan_message(model, times, balance, header):
     """Return the hubo_interfaces/BalancePlan of a plan's points (``times`` [s] from its start)."""
     base_world, _ = world_path(times, balance)
     # NaN margins are samples in free fall (no ground force): not a smallest margin.
     k_min = int(np.nanargmin(balance.margin)) if np.any(np.isfinite(balance.margin)) else 0
     sample_header = Header(stamp=header.stamp, frame_id=registry.FRAME_BASE_LINK)
     return BalancePlan(
-        header=Header(stamp=header.stamp, frame_id=registry.FRAME_BASE_LINK), motion=motion,
+        header=Header(stamp=header.stamp, frame_id=registry.FRAME_BASE_LINK),
         time_from_start=[seconds_to_duration(t, Duration) for t in times],
         samples=[balance_message(model, balance, k, sample_header) for k in range(len(times))],
         base_position=[_point(p) for p in base_world],
@@ -169,8 +169,7 @@ class BalanceNode(Node):
         self._plan = plan
         balance = balance_samples(self._model, plan.positions, plan.velocities,
                                   plan.accelerations)
-        out = balance_plan_message(self._model, plan.times, balance, msg.header,
-                                   msg.header.frame_id)
+        out = balance_plan_message(self._model, plan.times, balance, msg.header)
         self._plan_cache = (unstamped, plan, out)
         self._plan_pub.publish(out)
         self.get_logger().info(f'plan of {len(times)} points: balance out, smallest ZMP margin '

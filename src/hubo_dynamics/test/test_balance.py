@@ -328,3 +328,17 @@ def test_world_path_keeps_the_anchor_fixed_and_the_floor_at_zero(model, results,
     xs = [xy[0] for _, _, _, xy in footprints]
     assert xs[-1] - xs[0] > 0.5 and np.all(np.diff(xs) > -1e-6)
     assert {fp[0] for fp in footprints} == set(registry.LEGS)
+
+
+@pytest.mark.parametrize('interpolation', ['cubic', 'quintic'])
+def test_walk_balanced_keeps_the_zmp_20_mm_inside_at_every_millisecond(model, interpolation):
+    # Issue 15 item 4, checked by this package's own Newton-Euler (the planner corrects its
+    # cart-table with pinocchio): the whole plan from stand, the squat and the rise included.
+    settings = {'interpolation': interpolation}
+    balanced = plan_motion(registry.MOTION_WALK_BALANCED, settings, model=model).tabulate(0.001)
+    b = balance_samples(model, balanced.q, balanced.qd, balanced.qdd)
+    assert np.all(np.isfinite(b.margin)) and b.margin.min() >= 0.020, b.margin.min()
+    assert np.all(b.contact.any(axis=1)) and (~b.contact.all(axis=1)).any()
+    # The report's walk, from the same stand: its ZMP leaves the support polygon.
+    walk = plan_motion(registry.MOTION_WALK, settings, model=model).tabulate(0.001)
+    assert np.nanmin(balance_samples(model, walk.q, walk.qd, walk.qdd).margin) < 0.0

@@ -93,7 +93,7 @@ def test_node_publishes_the_balance_of_the_plan_and_of_each_sample(ros):
     samples, loaded = ours(samples), ours(loaded)
 
     out = plans[-1]
-    assert out.motion == registry.MOTION_WALK
+    assert (out.header.stamp.sec, out.header.frame_id) == (int(START), registry.FRAME_BASE_LINK)
     assert len(out.samples) == len(times) == len(out.base_position)
     margins = np.array([s.zmp_margin for s in out.samples])
     np.testing.assert_allclose(margins, expected.margin, atol=1e-12)

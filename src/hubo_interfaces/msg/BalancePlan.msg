@@ -4,9 +4,6 @@
 # The plan's header: stamp = its start (as /hubo/trajectory), frame_id = base_link.
 std_msgs/Header header
 
-# The motion's name (the plan's header.frame_id on /hubo/trajectory: "walk", "kick", ...).
-string motion
-
 # Time of each sample from the plan's start.
 builtin_interfaces/Duration[] time_from_start
 

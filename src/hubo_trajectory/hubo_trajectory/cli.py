@@ -18,7 +18,7 @@ def _play(args):
 def register(subparsers):
     """Add ``hubo play MOTION [--loop] [--speed S]``."""
     p = subparsers.add_parser('play', help='play a motion via /hubo/play_motion')
-    p.add_argument('motion', help='stand, swing, kick or walk')
+    p.add_argument('motion', help='stand, swing, kick, walk or walk_balanced')
     p.add_argument('--loop', action='store_true', help='repeat until another motion is asked')
     p.add_argument('--speed', type=float, default=1.0, help='speed factor (1.0 = nominal)')
     p.add_argument('--wait', type=float, default=10.0, metavar='S',

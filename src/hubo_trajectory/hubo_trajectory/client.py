@@ -38,7 +38,7 @@ def main(argv=None):
     """``python -m hubo_trajectory.client MOTION [--loop] [--speed S]``: play one motion."""
     import argparse
     parser = argparse.ArgumentParser(description='Play a motion of the hubo_trajectory node.')
-    parser.add_argument('motion', help='stand, swing, kick or walk')
+    parser.add_argument('motion', help='stand, swing, kick, walk or walk_balanced')
     parser.add_argument('--loop', action='store_true', help='repeat until another motion')
     parser.add_argument('--speed', type=float, default=1.0, help='speed factor (1 = nominal)')
     parser.add_argument('--timeout', type=float, default=10.0, help='[s] wait for the service')

@@ -1,5 +1,5 @@
 """
-The four motions of the report (section E): stand, swing, kick, walk, as 12-joint plans.
+The motions as 12-joint plans: the report's stand, swing, kick, walk (section E), walk_balanced.
 
 Each motion is a **body** (a sequence of segments that starts and ends in the same pose at rest,
 so it can loop) preceded by a **blend-in** from the robot's current state (the walk also has an
@@ -31,6 +31,13 @@ entry and an exit, below). All times are arguments: nothing here reads a clock.
   pose 6``, ``walk entry: pose 6 -> pose 1``, the body's ``walk pose 1 -> 2`` ... ``walk pose 6
   -> 1``, ``walk exit: pose 1 -> pose 2``, ``walk exit: pose 2 -> crouch``, ``walk exit: crouch
   -> stand``. ``loop`` repeats the body alone (the entry is played once, like the blend).
+
+* ``walk_balanced`` (issue 15, beyond the report): :mod:`hubo_trajectory.balanced_walk`, the
+  pelvis moved over the support foot by ZMP preview control (Kajita 2003) so that the
+  whole-body ZMP stays inside the support polygon (planned margin over 100 mm); a pass goes from
+  the crouch to the crouch at rest (so it loops), with the same squat entry from stand and, when
+  it does not loop, the rise back to stand (labels ``walk_balanced entry: stand -> crouch``,
+  ``walk_balanced exit: crouch -> stand``). Planned once per setting (:func:`prepare_motions`).
 
 Blend-in: a Hermite segment from the current (q, qd[, qdd]) to the first pose at rest in
 ``blend_duration`` (the cubic matches position and velocity, the quintic the acceleration too);
@@ -66,10 +73,11 @@ from hubo_kinematics.exceptions import KinematicsError
 from hubo_kinematics.ik import solve_ik
 import numpy as np
 
+from .balanced_walk import balanced_walk_segments, planned_walk
 from .exceptions import PlanError, UnknownMotion
 from .gait import (CROUCH, crouch_pose as gait_crouch_pose, entry_exit_poses, gait_poses,
                    leg_columns, transition_leg_samples)
-from .plan import HermiteSegment, Plan, SPLINE_PCHIP, SplineSegment
+from .plan import HermiteSegment, import_spline_support, Plan, SPLINE_PCHIP, SplineSegment
 from .settings import check_settings, default_settings
 
 CHECK_DT = 0.002            # [s] finest grid of the limit check
@@ -314,13 +322,25 @@ def walk_exit(model, s, interp, scale):
         squat_segment(model, s, interp, scale, rise=True)]
 
 
+def _squat_in(model, s, interp, scale):
+    return [squat_segment(model, s, interp, scale,
+                          label=f'{registry.MOTION_WALK_BALANCED} entry: stand -> {CROUCH}')]
+
+
+def _rise_out(model, s, interp, scale):
+    return [squat_segment(model, s, interp, scale, rise=True,
+                          label=f'{registry.MOTION_WALK_BALANCED} exit: {CROUCH} -> stand')]
+
+
 BODIES = {registry.MOTION_STAND: _stand_body, registry.MOTION_SWING: _swing_body,
-          registry.MOTION_KICK: _kick_body, registry.MOTION_WALK: _walk_body}
+          registry.MOTION_KICK: _kick_body, registry.MOTION_WALK: _walk_body,
+          registry.MOTION_WALK_BALANCED: balanced_walk_segments}
 assert tuple(BODIES) == registry.MOTIONS
 # Played once before the body (ENTRIES, from rest at the entry's first pose) and after it when the
-# motion does not loop (EXITS): the walk's squat and rise between stand's ground and the walk's.
-ENTRIES = {registry.MOTION_WALK: walk_entry}
-EXITS = {registry.MOTION_WALK: walk_exit}
+# motion does not loop (EXITS): the squat and rise between stand's ground and the walk's (the
+# balanced walk starts and ends at rest in the crouch).
+ENTRIES = {registry.MOTION_WALK: walk_entry, registry.MOTION_WALK_BALANCED: _squat_in}
+EXITS = {registry.MOTION_WALK: walk_exit, registry.MOTION_WALK_BALANCED: _rise_out}
 
 
 def brake_segment(current, duration, lower, upper):
@@ -446,6 +466,23 @@ def plan_motion(name, settings=None, model=None, current=None, loop=False, speed
                 loop_from=len(blend) + len(entry))
     plan.check(lower, upper, min(s['plan_dt'], CHECK_DT))
     return plan
+
+
+def prepare_motions(model=None, settings=None):
+    """
+    Do the slow first-time work of the motions, so that requests later plan quickly.
+
+    Imports what the kick's spline needs (1.5-3 s cold) and plans the balanced walk's pass for
+    ``settings`` (0.2 s warm, about 2 s cold; cached by :func:`planned_walk`). A node runs it in
+    a background thread. A balanced walk that cannot be planned is left to its request's answer.
+    """
+    import_spline_support()
+    s = default_settings()
+    s.update(settings or {})
+    try:
+        planned_walk(model or load_model(), s, s['interpolation'])
+    except PlanError:
+        pass
 
 
 def _rests_a_leg_at(current, q, model, interp):

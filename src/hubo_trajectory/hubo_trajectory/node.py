@@ -37,8 +37,7 @@ from trajectory_msgs.msg import JointTrajectory
 
 from .exceptions import PlanError
 from .messages import plan_message
-from .motions import plan_motion
-from .plan import import_spline_support
+from .motions import plan_motion, prepare_motions
 from .player import Player
 from .settings import default_settings, motion_settings, SPECS
 
@@ -63,7 +62,8 @@ class TrajectoryNode(Node):
         self.timer, self.grid, self.dropped = None, None, 0
         self._start_timer()
         self.initial = self.params.values['initial_motion']  # played at the first tick
-        threading.Thread(target=import_spline_support, daemon=True).start()  # for the kick
+        threading.Thread(target=prepare_motions, daemon=True,
+                         args=(self.model, motion_settings(self.params.values))).start()
 
     def _start_timer(self):
         if self.timer is not None:

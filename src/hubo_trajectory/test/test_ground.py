@@ -227,3 +227,24 @@ def test_entry_and_exit_poses_come_from_gait_yaml():
         entry_exit_poses({'poses': [{}] * 6, 'entry_from': 7, 'exit_to': 2})
     assert S['walk.crouch_duration'] == pytest.approx(
         plan_motion('walk').segments[0].duration)
+
+
+@pytest.mark.parametrize('interp', INTERPS)
+def test_walk_balanced_from_stand_and_back_keeps_a_foot_on_the_ground(interp):
+    plan = plan_motion(registry.MOTION_WALK_BALANCED, {'interpolation': interp},
+                       current=AT_STAND)
+    labels = [seg.label for seg in plan.segments]
+    assert labels[0] == 'walk_balanced entry: stand -> crouch'
+    assert labels[-1] == 'walk_balanced exit: crouch -> stand'
+    gc = contact(plan)
+    assert gc.problems() == []
+    assert np.allclose(assert_squat(plan, gc, 0), [STAND_Z, WALK_Z], atol=GROUND_TOL)
+    assert np.allclose(assert_squat(plan, gc, len(plan.segments) - 1), [WALK_Z, STAND_Z],
+                       atol=GROUND_TOL)
+    body = (gc.t >= plan.starts[1]) & (gc.t <= plan.starts[-1])
+    # Its feet follow IK samples 10 ms apart through splines: on the ground to a few nm.
+    assert np.abs(gc.ground[body] - WALK_Z).max() < 1e-8
+    # Single support in every swing (a foot over 1 mm up), double support between them.
+    single = np.any(gc.height > 1e-3, axis=1)
+    swings = np.flatnonzero(np.diff(single.astype(int)) == 1)
+    assert len(swings) >= 4 and len(double_support_phases(gc)) == len(swings) + 1
