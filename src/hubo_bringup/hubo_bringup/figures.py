@@ -190,26 +190,25 @@ def fig_balance(rec, model, out):
 
 
 def fig_loaded_torques(rec, model, out):
-    """Draw the support-loaded joint torques next to the report's hanging-leg ones (walk)."""
+    """Draw the support-loaded joint torques next to the report's hanging-leg ones, per walk."""
     loaded = rec.stream(registry.LOADED_TORQUES)
     hanging = rec.stream(registry.JOINT_TORQUES)
-    walks = [w for w in rec.motion_windows() if w[0] == registry.MOTION_WALK]
-    if loaded is None or hanging is None or not walks:
-        return None
-    _, start, end, _ = walks[0]
-    t = loaded.times - rec.t0
-    sel = (t >= start) & (t <= end)
-    if not np.any(sel):
-        return None
+    if loaded is None or hanging is None:
+        return []
     names = list(model.joint_names)
-    tau_loaded = loaded.array('effort', names)[sel]
-    th = hanging.times - rec.t0
-    tau_hanging = np.stack([np.interp(t[sel], th, col) for col in
-                            hanging.array('effort', names).T], axis=1)
-    return plot_loaded_torques(out / 'loaded_torques_walk.png', t[sel] - start, names,
-                               tau_loaded, tau_hanging,
-                               'Joint torques of the walk with the body on the support legs '
-                               "(/hubo/loaded_torques) and of the report's hanging legs")
+    t, th = loaded.times - rec.t0, hanging.times - rec.t0
+    tau_loaded, tau_hanging = loaded.array('effort', names), hanging.array('effort', names)
+    paths = []
+    for name, start, end, _ in rec.motion_windows():
+        sel = (t >= start) & (t <= end)
+        if not name.startswith(registry.MOTION_WALK) or not np.any(sel):
+            continue
+        hang = np.stack([np.interp(t[sel], th, col) for col in tau_hanging.T], axis=1)
+        paths.append(plot_loaded_torques(
+            out / f'loaded_torques_{name}.png', t[sel] - start, names, tau_loaded[sel], hang,
+            f'Joint torques of "{name}" with the body on the support legs '
+            "(/hubo/loaded_torques) and of the report's hanging legs"))
+    return paths
 
 
 def _axis_series(stream, js, axis):
