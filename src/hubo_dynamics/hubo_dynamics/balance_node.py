@@ -16,22 +16,17 @@ it, else the filtered finite difference, per ``acceleration_source``). Bad messa
 logged (once per kind, then at most every 5 s) and skipped, as there.
 """
 
-import collections
-import time
-
 from builtin_interfaces.msg import Duration, Time
 from geometry_msgs.msg import Point, Vector3
 from hubo_common.cdr import header_stamp, JointStateReader, JointStateWriter, STAMP_BYTES
 from hubo_common.params import NodeParameters
 from hubo_common.ros import PLAN_QOS, run_node, seconds_to_duration, stream_executor, STREAM_QOS
 from hubo_description import registry
-from hubo_description.errors import PlanError
 from hubo_description.model import load_model
 from hubo_dynamics.balance import balance_sample, balance_samples, support_polygon, world_path
 from hubo_dynamics.differentiation import FilteredDifferentiator
-from hubo_dynamics.plan import Plan
-from hubo_dynamics.stream import (AccelerationSource, joint_arrays, JointOrder, plan_arrays,
-                                  Rejected, sample_motion, SPECS as TORQUE_SPECS)
+from hubo_dynamics.stream import (AccelerationSource, JointOrder, plan_of_message, Rejected,
+                                  RejectLog, SPECS as TORQUE_SPECS, stream_sample)
 from hubo_interfaces.msg import Balance, BalancePlan
 import numpy as np
 from rclpy.node import Node
@@ -93,8 +88,7 @@ class BalanceNode(Node):
         self._model = load_model()
         self._order = JointOrder(self._model.joint_names)
         self._read, self._write = JointStateReader(), JointStateWriter(self._model.joint_names)
-        self._rejected = collections.Counter()
-        self._last_log = {}
+        self._reject = RejectLog(self.get_logger().warning, LOG_PERIOD_S)
         self._plan = self._plan_raw = None
         self._plan_cache = None      # (plan bytes after the stamp, Plan, balance plan message)
         self._params = NodeParameters(self, SPECS, {}, on_change=self._apply)
@@ -117,21 +111,14 @@ class BalanceNode(Node):
         if self._plan_raw is not None:
             self._on_plan(self._plan_raw)
 
-    def _reject(self, kind):
-        self._rejected[kind] += 1
-        now = time.monotonic()
-        if now - self._last_log.get(kind, -LOG_PERIOD_S) >= LOG_PERIOD_S:
-            self._last_log[kind] = now
-            self.get_logger().warning(f'skipped message: {kind} ({self._rejected[kind]} so far)')
-
     def _on_joint_state(self, raw):
         try:
             msg = self._read(raw)
         except ValueError:
             return self._reject('malformed message')
         try:
-            q, qd = joint_arrays(self._order(msg.names), msg.position, msg.velocity)
-            qd_used, qdd = sample_motion(self._source, self._diff, self._plan, msg.stamp, q, qd)
+            q, qd_used, qdd = stream_sample(msg, self._order, self._source, self._diff,
+                                            self._plan)
         except Rejected as exc:
             return self._reject(str(exc))
         balance = balance_sample(self._model, q, qd_used, qdd)
@@ -157,23 +144,17 @@ class BalanceNode(Node):
             self._plan_pub.publish(out)
             return
         try:
-            order = self._order(msg.joint_names)
+            plan = plan_of_message(msg, self._order, self._tolerances, stamp)
         except Rejected as exc:
-            return self._reject(f'plan: {exc}')
-        try:
-            times, *arrays = plan_arrays(msg.points, order)
-            plan = Plan(times, *arrays, *self._tolerances,
-                        start_stamp=stamp if stamp > 0.0 else None)
-        except (ValueError, IndexError, PlanError) as exc:
-            return self._reject(f'plan: {exc.__class__.__name__} (lengths, NaN or times)')
+            return self._reject(str(exc))
         self._plan = plan
         balance = balance_samples(self._model, plan.positions, plan.velocities,
                                   plan.accelerations)
         out = balance_plan_message(self._model, plan.times, balance, msg.header)
         self._plan_cache = (unstamped, plan, out)
         self._plan_pub.publish(out)
-        self.get_logger().info(f'plan of {len(times)} points: balance out, smallest ZMP margin '
-                               f'{out.min_zmp_margin * 1e3:.1f} mm at '
+        self.get_logger().info(f'plan of {len(plan.times)} points: balance out, smallest ZMP '
+                               f'margin {out.min_zmp_margin * 1e3:.1f} mm at '
                                f'{out.min_zmp_margin_time:.3f} s')
 
 

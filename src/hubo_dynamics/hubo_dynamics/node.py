@@ -12,22 +12,17 @@ whose SPECS are the parameters). Bad messages are counted, logged (once per kind
 every 5 s) and skipped.
 """
 
-import collections
-import time
-
 from hubo_common.cdr import (header_stamp, JointStateReader, JointStateWriter, restamped,
                              STAMP_BYTES)
 from hubo_common.params import NodeParameters
 from hubo_common.ros import joint_trajectory_bytes, PLAN_QOS, run_node, stream_executor, STREAM_QOS
 from hubo_description import registry
-from hubo_description.errors import PlanError
 from hubo_description.model import load_model
 from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.leg_dynamics import LegDynamics
-from hubo_dynamics.plan import Plan
 from hubo_dynamics.robot import rnea_robot
-from hubo_dynamics.stream import (AccelerationSource, joint_arrays, JointOrder, LegTorques,
-                                  model_defaults, plan_arrays, Rejected, sample_motion, SPECS)
+from hubo_dynamics.stream import (AccelerationSource, JointOrder, LegTorques, model_defaults,
+                                  plan_of_message, Rejected, RejectLog, SPECS, stream_sample)
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
@@ -45,8 +40,7 @@ class DynamicsNode(Node):
         self._names = self._model.joint_names
         self._order = JointOrder(self._names)
         self._read, self._write = JointStateReader(), JointStateWriter(self._names)
-        self._rejected = collections.Counter()
-        self._last_log = {}
+        self._reject = RejectLog(self.get_logger().warning, LOG_PERIOD_S)
         self._plan = self._plan_raw = None
         self._plan_cache = None      # (plan bytes after the stamp, Plan, torque plan bytes)
         self._params = NodeParameters(self, SPECS, model_defaults(self._model),
@@ -76,21 +70,14 @@ class DynamicsNode(Node):
         if self._plan_raw is not None:
             self._on_plan(self._plan_raw)
 
-    def _reject(self, kind):
-        self._rejected[kind] += 1
-        now = time.monotonic()
-        if now - self._last_log.get(kind, -LOG_PERIOD_S) >= LOG_PERIOD_S:
-            self._last_log[kind] = now
-            self.get_logger().warning(f'skipped message: {kind} ({self._rejected[kind]} so far)')
-
     def _on_joint_state(self, raw):
         try:
             msg = self._read(raw)
         except ValueError:
             return self._reject('malformed message')
         try:
-            q, qd = joint_arrays(self._order(msg.names), msg.position, msg.velocity)
-            qd_used, qdd = sample_motion(self._source, self._diff, self._plan, msg.stamp, q, qd)
+            q, qd_used, qdd = stream_sample(msg, self._order, self._source, self._diff,
+                                            self._plan)
         except Rejected as exc:
             return self._reject(str(exc))
         tau = self._torques(q, qd_used, qdd)
@@ -115,15 +102,9 @@ class DynamicsNode(Node):
             return
         msg = deserialize_message(raw, JointTrajectory)
         try:
-            order = self._order(msg.joint_names)
+            plan = plan_of_message(msg, self._order, self._tolerances, stamp)
         except Rejected as exc:
-            return self._reject(f'plan: {exc}')
-        try:
-            times, *arrays = plan_arrays(msg.points, order)
-            plan = Plan(times, *arrays, *self._tolerances,
-                        start_stamp=stamp if stamp > 0.0 else None)
-        except (ValueError, IndexError, PlanError) as exc:
-            return self._reject(f'plan: {exc.__class__.__name__} (lengths, NaN or times)')
+            return self._reject(str(exc))
         self._plan = plan
         tau = rnea_robot(self._model, plan.positions, plan.velocities, plan.accelerations,
                          gravity=self._gravity, legs=self._legs)
@@ -136,7 +117,8 @@ class DynamicsNode(Node):
         torque_raw = joint_trajectory_bytes(out)
         self._plan_cache = (unstamped, plan, torque_raw)
         self._plan_pub.publish(torque_raw)
-        self.get_logger().info(f'plan of {len(times)} points, {plan.duration:.3f} s: torques out')
+        self.get_logger().info(f'plan of {len(plan.times)} points, {plan.duration:.3f} s: '
+                               'torques out')
 
 
 def main(args=None, placeholder=None):

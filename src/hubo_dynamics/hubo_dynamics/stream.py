@@ -168,3 +168,68 @@ def plan_arrays(points, order):
               for f in ('positions', 'velocities', 'accelerations')]
     times = [duration_to_seconds(pt.time_from_start) for pt in points]
     return (times, *(x[:, order] for x in fields))
+
+
+class RejectLog:
+    """
+    Count the messages a node skips, per kind, and log each kind once, then every ``period`` s.
+
+    ``log(text)`` writes a warning (the node's logger); ``clock()`` [s] is monotonic.
+
+    >>> lines = []
+    >>> log = RejectLog(lines.append, period=5.0, clock=iter([0.0, 1.0, 6.0]).__next__)
+    >>> for kind in ('NaN', 'NaN', 'NaN'):
+    ...     log(kind)
+    >>> lines
+    ['skipped message: NaN (1 so far)', 'skipped message: NaN (3 so far)']
+    """
+
+    def __init__(self, log, period=5.0, clock=None):
+        """Log with ``log``, each kind at most every ``period`` [s] of ``clock``."""
+        import collections
+        import time
+        self.counts = collections.Counter()
+        self._log, self._period = log, float(period)
+        self._clock = clock or time.monotonic
+        self._last = {}
+
+    def __call__(self, kind):
+        """Count one skipped message of ``kind`` (str)."""
+        self.counts[kind] += 1
+        now = self._clock()
+        if now - self._last.get(kind, -self._period) >= self._period:
+            self._last[kind] = now
+            self._log(f'skipped message: {kind} ({self.counts[kind]} so far)')
+
+
+def stream_sample(fields, order, source, differentiator, plan):
+    """
+    Return (q, qd, qdd) in suite order of a read JointState (``JointStateFields``).
+
+    ``order``: the node's :class:`JointOrder`; the rest as :func:`sample_motion`. Rejected for a
+    message that cannot be used.
+    """
+    q, qd = joint_arrays(order(fields.names), fields.position, fields.velocity)
+    qd_used, qdd = sample_motion(source, differentiator, plan, fields.stamp, q, qd)
+    return q, qd_used, qdd
+
+
+def plan_of_message(msg, order, tolerances, stamp):
+    """
+    Return the :class:`hubo_dynamics.plan.Plan` of a JointTrajectory message.
+
+    ``order``: the node's :class:`JointOrder`; ``tolerances``: (position [rad], velocity
+    [rad/s]) of the sample match; ``stamp`` [s]: the plan's header stamp (0: unknown). Rejected
+    (text ``plan: ...``) for unknown joints, ragged arrays, NaN or times that do not increase.
+    """
+    from hubo_description.errors import PlanError
+    from .plan import Plan
+    try:
+        columns = order(msg.joint_names)
+    except Rejected as exc:
+        raise Rejected(f'plan: {exc}') from None
+    try:
+        times, *arrays = plan_arrays(msg.points, columns)
+        return Plan(times, *arrays, *tolerances, start_stamp=stamp if stamp > 0.0 else None)
+    except (ValueError, IndexError, PlanError) as exc:
+        raise Rejected(f'plan: {exc.__class__.__name__} (lengths, NaN or times)') from None

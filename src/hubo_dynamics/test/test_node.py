@@ -193,8 +193,8 @@ def test_bad_plans_are_counted_and_skipped(ros):
         for msg in bad:
             dyn._on_plan(serialize_message(msg))
         assert dyn._plan is good
-        assert sum(dyn._rejected.values()) == len(bad)
-        assert all(kind.startswith('plan: ') for kind in dyn._rejected)
+        assert sum(dyn._reject.counts.values()) == len(bad)
+        assert all(kind.startswith('plan: ') for kind in dyn._reject.counts)
     finally:
         dyn.destroy_node()
 

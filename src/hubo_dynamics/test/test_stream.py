@@ -85,3 +85,26 @@ def test_plan_arrays_in_suite_order():
     points[1].velocities = [0.0]
     with pytest.raises(ValueError):
         plan_arrays(points, np.array([1, 0]))
+
+
+def test_plan_of_message_rejects_what_a_node_cannot_use():
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+    names = list(load_model().joint_names)
+    order = JointOrder(names)
+
+    def message(joints, times, width=12):
+        points = [JointTrajectoryPoint(positions=[0.0] * width, velocities=[0.0] * width,
+                                       accelerations=[0.0] * width,
+                                       time_from_start=Duration(sec=int(t))) for t in times]
+        return JointTrajectory(joint_names=joints, points=points)
+
+    plan = stream.plan_of_message(message(names, [0, 1]), order, (1e-5, 1e-4), 3.0)
+    assert plan.duration == 1.0 and plan.start_stamp == 3.0
+    assert stream.plan_of_message(message(names, [0, 1]), order, (1e-5, 1e-4),
+                                  0.0).start_stamp is None
+    for msg, kind in ((message(names[:11] + ['x'], [0, 1]), 'plan: unknown joint names'),
+                      (message(names, [1, 1]), 'plan: PlanError (lengths, NaN or times)'),
+                      (message(names, [0, 1], width=11), 'plan: IndexError')):
+        with pytest.raises(stream.Rejected) as err:
+            stream.plan_of_message(msg, order, (1e-5, 1e-4), 0.0)
+        assert str(err.value).startswith(kind), str(err.value)
