@@ -53,7 +53,7 @@ cannot give: the plan would tip the robot over.
 
 Cost (bench/balance, a shared 2-core machine): a plan of 300 samples about 6 ms, of 3000 about
 35 ms; one sample through :func:`balance_samples` about 3 ms, through :func:`balance_sample` (the
-same numbers on Python floats, the lean path for a 200 Hz stream) about 0.3 ms.
+same numbers on Python floats, the lean path for a 200 Hz stream) about 0.15 ms.
 """
 
 from dataclasses import dataclass, field
@@ -269,6 +269,36 @@ def polygon_margin(vertices, point_xy):
     return np.where(inside, distance, -distance)
 
 
+def _support_vertices_one(soles, contact, half_sole):
+    """:func:`support_vertices` of one sample on Python floats: six (x, y) tuples."""
+    hx, hy = float(half_sole[0]), float(half_sole[1])
+    left, right = ([(x - hx, y - hy), (x + hx, y - hy), (x + hx, y + hy), (x - hx, y + hy)]
+                   for x, y in (soles[LEFT][:2], soles[RIGHT][:2]))
+    if not (contact[LEFT] and contact[RIGHT]):
+        c = left if contact[LEFT] else right
+        return [c[0], c[1], c[1], c[2], c[3], c[3]]
+    swap = soles[RIGHT][0] < soles[LEFT][0]
+    a, b = (right, left) if swap else (left, right)
+    if (-1.0 if swap else 1.0) * (soles[RIGHT][1] - soles[LEFT][1]) >= 0.0:
+        return [a[0], a[1], b[1], b[2], b[3], a[3]]
+    return [a[0], b[0], b[1], b[2], a[2], a[3]]
+
+
+def _polygon_margin_one(vertices, point):
+    """:func:`polygon_margin` of one finite point on Python floats."""
+    inside, nearest = True, math.inf
+    for k, (ax, ay) in enumerate(vertices):
+        bx, by = vertices[(k + 1) % len(vertices)]
+        ex, ey, px, py = bx - ax, by - ay, point[0] - ax, point[1] - ay
+        if ex * py - ey * px < 0.0:
+            inside = False
+        length2 = ex * ex + ey * ey
+        t = min(max((px * ex + py * ey) / length2 if length2 > 0.0 else 0.0, 0.0), 1.0)
+        gx, gy = px - t * ex, py - t * ey
+        nearest = min(nearest, gx * gx + gy * gy)
+    return math.sqrt(nearest) if inside else -math.sqrt(nearest)
+
+
 def _split(wrench, zmp, soles, contact, ground):
     """Split ``wrench`` over the feet: COPs (N, 2, 3) and ground wrenches (N, 2, 6) (see above)."""
     n = len(zmp)
@@ -456,9 +486,9 @@ def balance_sample(model, q, qd, qdd):
     held = force[2] > 0.0
     zmp = ((ground * force[0] - moment[1]) / force[2],
            (ground * force[1] + moment[0]) / force[2], ground) if held else (math.nan,) * 3
-    soles_xy = np.array([[soles[LEFT][:2], soles[RIGHT][:2]]])
-    support = support_vertices(soles_xy, np.array([contact]), c.half_sole)
-    margin = polygon_margin(support, np.array([zmp[:2]]))
+    support = _support_vertices_one(soles, contact, c.half_sole)
+    margin = np.array([_polygon_margin_one(support, zmp) if held else math.nan])
+    support = np.array([support])
 
     # The split of the module docstring, on floats.
     both = contact[LEFT] and contact[RIGHT]
