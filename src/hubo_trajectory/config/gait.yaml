@@ -41,7 +41,9 @@
 # (or mid-swing of both legs), or any motion requested mid-walk, blends in joint space from the
 # current state straight to its start (the walk's pose 1, or q = 0), and in that blend both
 # soles leave the ground they were on (a stand requested mid-walk straightens both legs, the
-# soles end crouch below the walk's ground). Let a walk end (loop false) before another motion.
+# soles end crouch below the walk's ground). The trajectory node therefore does not stop a
+# looping walk mid-pass: a request made while it loops starts where the pass ends, at rest in
+# pose 1, after the exit (hubo_trajectory.player.plan_request, motions.plan_after_pass).
 # Picture: docs/gait_poses.png (console script gait_plot).
 
 step_length: 0.30      # m

@@ -55,7 +55,10 @@ goes straight to the body's first pose in joint space, and **the rule is not kep
 both soles leave the ground they were on (a stand requested mid-walk straightens both legs: the
 soles end ``walk.crouch`` below the walk's ground; the walk requested again blends to pose 1
 with no sole on the ground for most of the blend). ``swing`` with ``swing.legs`` both lifts
-both feet by design (the hip is fixed), so it does not keep the rule either.
+both feet by design (the hip is fixed), so it does not keep the rule either. The trajectory
+node never asks for a plan mid-walk: a request made while a walk loops is planned by
+:func:`plan_after_pass` and starts where the pass ends (at rest in the body's first pose), after
+the walk's exit, so the rule holds from one motion into the next.
 
 ``speed`` divides every duration (1.0 = nominal). Every plan is checked for NaN and against the
 joint limits on a fine time grid before it is returned: an impossible request raises
@@ -463,9 +466,45 @@ def plan_motion(name, settings=None, model=None, current=None, loop=False, speed
                                upper)
     segments = blend + entry + body + exit_
     plan = Plan(model.joint_names, segments, name=name, loop=loop,
-                loop_from=len(blend) + len(entry))
+                loop_from=len(blend) + len(entry), speed=speed)
     plan.check(lower, upper, min(s['plan_dt'], CHECK_DT))
     return plan
+
+
+def waits_for_pass_end(playing):
+    """
+    Whether a request made while ``playing`` (Plan) plays waits until its pass ends.
+
+    A looping motion with an exit (the walks): stopping it mid-pass would blend in joint space
+    and lift both feet, so the next motion starts where the pass ends, at rest in the body's
+    first pose, after the exit (:func:`plan_after_pass`).
+    """
+    return playing is not None and playing.loop and playing.name in EXITS
+
+
+def plan_after_pass(playing, name, settings=None, model=None, loop=False, speed=1.0):
+    """
+    Plan motion ``name`` to start where a pass of the looping ``playing`` walk ends.
+
+    The state there is the body's first pose at rest (walk: pose 1, walk_balanced: the crouch).
+    The same motion again (e.g. another speed) goes on from there without an exit; another one
+    follows ``playing``'s exit back to stand (at ``playing.speed``), then its own plan from
+    stand (its entry included). A foot stays on the ground throughout. Errors as
+    :func:`plan_motion`.
+    """
+    model = model or load_model()
+    s = default_settings()
+    s.update(settings or {})
+    check_settings(s)
+    start = JointState.rest(playing.segments[playing.loop_from].evaluate([0.0])[0][0])
+    if name == playing.name:
+        return plan_motion(name, settings, model, start, loop, speed)
+    interp = Interpolation.parse(s['interpolation'])
+    exit_ = EXITS[playing.name](model, s, interp, 1.0 / playing.speed)
+    then = plan_motion(name, settings, model, JointState.rest(
+        exit_[-1].evaluate([exit_[-1].duration])[0][0]), loop, speed)
+    return Plan(model.joint_names, exit_ + list(then.segments), name=name, loop=loop,
+                loop_from=len(exit_) + then.loop_from, speed=speed)
 
 
 def prepare_motions(model=None, settings=None):

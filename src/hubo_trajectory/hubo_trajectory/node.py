@@ -1,23 +1,22 @@
 """
-ROS 2 node ``hubo_trajectory``: plays the motions stand/swing/kick/walk (thin shell).
+ROS 2 node ``hubo_trajectory``: plays the motions of hubo_trajectory.motions (thin shell).
 
 Publishes ``/joint_states`` (sensor_msgs/JointState: the 12 joint names, position [rad] and
 velocity [rad/s], header.stamp = the sample time) at ``rate`` Hz, always: while a motion plays
 the plan's state at the sample time; when idle (after a non-looping motion ends, or before any:
 the zero stand pose) the held last pose with zero velocity. Sample times lie on a fixed grid
 ``origin + k / rate`` of the node's clock (ROS time: ``use_sim_time`` is honoured); each timer
-tick reads the clock and publishes every grid sample due by then (hubo_common.timing), so a
-late tick catches up instead of skipping and the stream neither drifts nor loses samples
-(beyond 0.1 s of stall the oldest are dropped, with a throttled warning). With use_sim_time
-nothing is published before the first /clock message; the initial motion starts at the first
-tick with a running clock. Publishes the plan on ``/hubo/trajectory`` (JointTrajectory,
-PLAN_QOS): points on a ``plan_dt`` grid plus every knot, ``header.stamp`` = the start (a sample
-of stamp t is at plan time ``t - header.stamp``); a looping motion republishes its looped part
-at each further pass.
+tick publishes every grid sample due by then (hubo_common.timing): a late tick catches up, the
+stream neither drifts nor loses samples (beyond 0.1 s of stall the oldest are dropped, with a
+throttled warning). With use_sim_time nothing is published before the first /clock message; the
+initial motion starts at the first tick with a running clock. The plan goes on /hubo/trajectory
+(JointTrajectory, PLAN_QOS): points on a ``plan_dt`` grid plus every knot, ``header.stamp`` = its
+start (maybe later than now); a looping motion republishes its looped part at each pass.
 
 Service ``/hubo/play_motion`` (hubo_interfaces/srv/PlayMotion) switches motion with a blend from
-the current state (hubo_trajectory.motions); a refused request (unknown motion, bad speed,
-unreachable target, joint limits) answers success=false with the reason and changes nothing.
+the current state (hubo_trajectory.motions), or, while a walk loops, where its pass ends after its
+exit (a foot stays on the ground; player.plan_request); a refused request (unknown motion, bad
+speed, unreachable target, joint limits) answers success=false with the reason, changes nothing.
 Parameters: see hubo_trajectory.settings.SPECS (validated on every change, hubo_common.params).
 """
 
@@ -32,13 +31,14 @@ from hubo_description import registry
 from hubo_description.model import load_model
 from hubo_interfaces.srv import PlayMotion
 from rclpy.node import Node
+from rclpy.time import Time
 from sensor_msgs.msg import JointState as JointStateMsg
 from trajectory_msgs.msg import JointTrajectory
 
 from .exceptions import PlanError
 from .messages import plan_message
-from .motions import plan_motion, prepare_motions
-from .player import Player
+from .motions import prepare_motions
+from .player import plan_request, Player
 from .settings import default_settings, motion_settings, SPECS
 
 MAX_CATCH_UP_S = 0.1  # [s] a late tick publishes the samples it missed, up to this much
@@ -57,8 +57,7 @@ class TrajectoryNode(Node):
                             qos_profile=SERVICE_QOS)
         # The looped part of a looping motion, serialized once, republished restamped.
         self.player, self.body_raw = Player(len(self.model.joint_names)), None
-        # Samples go out as bytes (hubo_common.cdr): cheaper at 1 kHz than a message object.
-        self.write = JointStateWriter(self.model.joint_names)
+        self.write = JointStateWriter(self.model.joint_names)  # bytes: cheaper at 1 kHz
         self.timer, self.grid, self.dropped = None, None, 0
         self._start_timer()
         self.initial = self.params.values['initial_motion']  # played at the first tick
@@ -78,20 +77,21 @@ class TrajectoryNode(Node):
             self._start_timer()
 
     def play(self, motion, loop, speed):
-        """Plan and start ``motion`` now; returns (success, message, duration [s])."""
+        """Plan and start ``motion`` (player.plan_request); returns (ok, message, duration [s])."""
         now = self.get_clock().now()
         try:
-            plan = plan_motion(motion, motion_settings(self.params.values), self.model,
-                               self.player.state_at(now.nanoseconds), loop, speed)
+            plan, t0, when = plan_request(self.player, motion, motion_settings(self.params.values),
+                                          self.model, loop, speed, now.nanoseconds)
         except PlanError as exc:
             return False, str(exc), 0.0
-        dt = self.params.values['plan_dt']
-        self.player.start(plan, now.nanoseconds)
-        self.plan_pub.publish(plan_message(plan, now.to_msg(), plan.tabulate(dt)))
-        self.body_raw = joint_trajectory_bytes(plan_message(plan, now.to_msg(), plan.tabulate(
+        dt, stamp = self.params.values['plan_dt'], Time(nanoseconds=t0).to_msg()
+        self.player.start(plan, t0, now.nanoseconds)
+        self.plan_pub.publish(plan_message(plan, stamp, plan.tabulate(dt)))
+        self.body_raw = joint_trajectory_bytes(plan_message(plan, stamp, plan.tabulate(
             dt, plan.loop_start))) if loop else None
         return True, (f'playing {motion} ({"loop, " if loop else ""}speed {speed:g}, '
-                      f'{plan.duration:.3f} s, {len(plan.segments)} segments)'), plan.duration
+                      f'{plan.duration:.3f} s, {len(plan.segments)} segments{when})'), \
+            plan.duration
 
     def _on_play_motion(self, request, response):
         try:

@@ -178,12 +178,13 @@ class Plan:
     continuously; this is checked.
     """
 
-    def __init__(self, joint_names, segments, name='', loop=False, loop_from=0):
+    def __init__(self, joint_names, segments, name='', loop=False, loop_from=0, speed=1.0):
         if not segments:
             raise PlanError('a plan needs at least one segment')
         self.joint_names = tuple(joint_names)
         self.segments = tuple(segments)
         self.name = name
+        self.speed = float(speed)   # the playback speed it was planned for (1.0 = nominal)
         self.loop = bool(loop)
         self.loop_from = int(loop_from)
         durations = np.array([s.duration for s in self.segments], dtype=float)
@@ -214,7 +215,7 @@ class Plan:
     def body(self):
         """Return the looped part alone as a plan (its time 0 = ``loop_start`` of this one)."""
         return Plan(self.joint_names, self.segments[self.loop_from:], name=self.name,
-                    loop=self.loop, loop_from=0)
+                    loop=self.loop, loop_from=0, speed=self.speed)
 
     def local_time(self, t):
         """Map plan times ``t`` [s] into one pass [0, duration] (periodic if looping)."""

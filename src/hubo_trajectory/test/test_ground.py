@@ -17,6 +17,7 @@ from hubo_trajectory.gait import (entry_exit_poses, exit_transition_count, feet_
                                   ground_contact, straight_leg_feet)
 from hubo_trajectory.motions import crouch_pose, JointState, plan_motion, walk_poses
 from hubo_trajectory.plan import HermiteSegment, Plan
+from hubo_trajectory.player import plan_request, Player
 from hubo_trajectory.settings import default_settings
 import numpy as np
 import pytest
@@ -248,3 +249,33 @@ def test_walk_balanced_from_stand_and_back_keeps_a_foot_on_the_ground(interp):
     single = np.any(gc.height > 1e-3, axis=1)
     swings = np.flatnonzero(np.diff(single.astype(int)) == 1)
     assert len(swings) >= 4 and len(double_support_phases(gc)) == len(swings) + 1
+
+
+@pytest.mark.parametrize('walk', [registry.MOTION_WALK, registry.MOTION_WALK_BALANCED])
+@pytest.mark.parametrize('then', [registry.MOTION_STAND, registry.MOTION_KICK,
+                                  registry.MOTION_WALK, registry.MOTION_WALK_BALANCED])
+def test_a_request_during_a_looping_walk_keeps_a_foot_on_the_ground(walk, then):
+    # What the node plays (player.plan_request): the walk until its pass ends, then the plan of
+    # plan_after_pass; every 1 ms of the two together, and no jump where they meet.
+    looping = plan_motion(walk, current=AT_STAND, loop=True, speed=2.0)
+    player = Player(12)
+    player.start(looping, 0)
+    request_ns = int((looping.loop_start + 0.3 * looping.loop_period) * 1e9)
+    plan, t0, note = plan_request(player, then, {}, MODEL, False, 1.0, request_ns)
+    assert t0 == player.pass_end(request_ns) and 'after the' in note
+    assert abs(t0 * 1e-9 - looping.loop_start - looping.loop_period) < 1e-9
+    player.start(plan, t0, request_ns)
+    assert player.playing(t0 - 1)[0] is looping and player.playing(t0)[0] is plan
+    t_ns = np.arange(0, t0 + int(plan.duration * 1e9), 1_000_000)
+    q = np.array([player.state_at(t).q for t in t_ns])
+    gc = ground_contact(t_ns * 1e-9, feet_positions(MODEL, q), TOL)
+    assert gc.problems() == [], gc.problems()[:3]
+    before, after = player.state_at(t0 - 1), player.state_at(t0)
+    assert np.abs(before.q - after.q).max() < 1e-6 and np.abs(after.qd).max() < 1e-9
+    if then != walk:   # another motion: the walk's exit first, back to stand
+        assert plan.segments[0].label.startswith(f'{walk} exit')
+    # A second request before the pass ends replaces the first; the walk plays on until then.
+    again, t1, _ = plan_request(player, registry.MOTION_STAND, {}, MODEL, False, 1.0,
+                                request_ns + 1)
+    player.start(again, t1, request_ns + 1)
+    assert t1 == t0 and player.playing(t0 - 1)[0] is looping and player.playing(t0)[0] is again

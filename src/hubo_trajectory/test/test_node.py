@@ -145,8 +145,17 @@ def test_loop_republishes_the_body_each_pass(ros):
     assert body_period == pytest.approx(6 * 0.5 / 4.0, abs=1e-6)
     stamps = [stamp(p) for p in plans[1:]]
     assert np.allclose(np.diff(stamps), body_period, atol=1e-6)
+    # Stand requested mid-pass: it starts where the pass ends, after the walk's exit.
+    asked = len(ros['plans'])
+    reply = ros['play']('stand')
+    assert reply.success and 'after the walk pass' in reply.message, reply.message
+    assert ros['wait'](lambda: len(ros['plans']) > asked)
+    later = max(ros['plans'][asked:], key=stamp)
+    t_end = stamp(later) + duration_to_seconds(later.points[-1].time_from_start)
+    assert stamp(later) > stamp(plans[-1])
+    assert ros['wait'](lambda: ros['states'] and stamp(ros['states'][-1]) > t_end)
     check_continuous([m for m in ros['states'] if stamp(m) >= stamp(plans[0])])
-    assert ros['play']('stand').success
+    assert np.abs(ros['states'][-1].position).max() < 1e-9          # back in stand
 
 
 @pytest.mark.parametrize('motion, speed', [
