@@ -16,16 +16,14 @@ it, else the filtered finite difference, per ``acceleration_source``). Bad messa
 logged (once per kind, then at most every 5 s) and skipped, as there.
 """
 
-from hubo_common.cdr import header_stamp, JointStateReader, JointStateWriter, STAMP_BYTES
+from hubo_common.cdr import header_stamp, JointStateWriter, STAMP_BYTES
 from hubo_common.params import NodeParameters
 from hubo_common.ros import PLAN_QOS, run_node, stream_executor, STREAM_QOS
 from hubo_description import registry
 from hubo_description.model import load_model
 from hubo_dynamics.balance import balance_sample, balance_samples, world_path
 from hubo_dynamics.balance_messages import balance_bytes, balance_plan_bytes, smallest_margin
-from hubo_dynamics.differentiation import FilteredDifferentiator
-from hubo_dynamics.stream import (AccelerationSource, JointOrder, plan_of_message, Rejected,
-                                  RejectLog, SPECS as TORQUE_SPECS, stream_sample)
+from hubo_dynamics.stream import RejectLog, SPECS as TORQUE_SPECS, StreamInput
 from hubo_interfaces.msg import Balance, BalancePlan
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
@@ -43,9 +41,9 @@ class BalanceNode(Node):
     def __init__(self, **kwargs):
         super().__init__(registry.NODE_BALANCE, **kwargs)
         self._model = load_model()
-        self._order = JointOrder(self._model.joint_names)
-        self._read, self._write = JointStateReader(), JointStateWriter(self._model.joint_names)
+        self._write = JointStateWriter(self._model.joint_names)
         self._reject = RejectLog(self.get_logger().warning, LOG_PERIOD_S)
+        self._input = StreamInput(self._model.joint_names, self._reject)
         self._plan = self._plan_raw = None
         self._plan_cache = None      # (plan bytes after the stamp, Plan, its balance, world path)
         self._params = NodeParameters(self, SPECS, {}, on_change=self._apply)
@@ -60,24 +58,16 @@ class BalanceNode(Node):
 
     def _apply(self, changed=None):
         p = self._params.values
-        self._source = AccelerationSource(p['acceleration_source'])
-        self._diff = FilteredDifferentiator(len(self._model.joint_names),
-                                            p['filter_time_constant'])
-        self._tolerances = (p['plan_position_tolerance'], p['plan_velocity_tolerance'])
+        self._input.configure(p)
         self._plan_cache = None
         if self._plan_raw is not None:
             self._on_plan(self._plan_raw)
 
     def _on_joint_state(self, raw):
-        try:
-            msg = self._read(raw)
-        except ValueError:
-            return self._reject('malformed message')
-        try:
-            q, qd_used, qdd = stream_sample(msg, self._order, self._source, self._diff,
-                                            self._plan)
-        except Rejected as exc:
-            return self._reject(str(exc))
+        sample = self._input.sample(raw, self._plan)
+        if sample is None:
+            return
+        msg, q, qd_used, qdd = sample
         balance = balance_sample(self._model, q, qd_used, qdd)
         self._balance_pub.publish(balance_bytes(balance, 0, msg.sec, msg.nanosec))
         self._torque_pub.publish(self._write(msg.header, q, qd_used, balance.loaded_torques[0]))
@@ -93,11 +83,9 @@ class BalanceNode(Node):
             _, plan, balance, base_world = self._plan_cache
             self._plan = plan.restamped(stamp if stamp > 0.0 else None)
         else:
-            try:
-                plan = plan_of_message(deserialize_message(raw, JointTrajectory), self._order,
-                                       self._tolerances, stamp)
-            except Rejected as exc:
-                return self._reject(str(exc))
+            plan = self._input.plan_of(deserialize_message(raw, JointTrajectory), stamp)
+            if plan is None:
+                return
             self._plan = plan
             balance = balance_samples(self._model, plan.positions, plan.velocities,
                                       plan.accelerations)

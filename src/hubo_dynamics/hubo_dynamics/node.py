@@ -12,17 +12,14 @@ whose SPECS are the parameters). Bad messages are counted, logged (once per kind
 every 5 s) and skipped.
 """
 
-from hubo_common.cdr import (header_stamp, JointStateReader, JointStateWriter, restamped,
-                             STAMP_BYTES)
+from hubo_common.cdr import header_stamp, JointStateWriter, restamped, STAMP_BYTES
 from hubo_common.params import NodeParameters
 from hubo_common.ros import joint_trajectory_bytes, PLAN_QOS, run_node, stream_executor, STREAM_QOS
 from hubo_description import registry
 from hubo_description.model import load_model
-from hubo_dynamics.differentiation import FilteredDifferentiator
 from hubo_dynamics.leg_dynamics import LegDynamics
 from hubo_dynamics.robot import rnea_robot
-from hubo_dynamics.stream import (AccelerationSource, JointOrder, LegTorques, model_defaults,
-                                  plan_of_message, Rejected, RejectLog, SPECS, stream_sample)
+from hubo_dynamics.stream import LegTorques, model_defaults, RejectLog, SPECS, StreamInput
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
@@ -38,9 +35,9 @@ class DynamicsNode(Node):
         super().__init__(registry.NODE_DYNAMICS, **kwargs)
         self._model = load_model()
         self._names = self._model.joint_names
-        self._order = JointOrder(self._names)
-        self._read, self._write = JointStateReader(), JointStateWriter(self._names)
+        self._write = JointStateWriter(self._names)
         self._reject = RejectLog(self.get_logger().warning, LOG_PERIOD_S)
+        self._input = StreamInput(self._names, self._reject)
         self._plan = self._plan_raw = None
         self._plan_cache = None      # (plan bytes after the stamp, Plan, torque plan bytes)
         self._params = NodeParameters(self, SPECS, model_defaults(self._model),
@@ -63,23 +60,16 @@ class DynamicsNode(Node):
         self._legs = {side: LegDynamics.from_leg(self._model.leg(side), p[f'link_masses_{side}'])
                       for side in registry.LEGS}
         self._torques = LegTorques(self._legs, self._gravity)
-        self._source = AccelerationSource(p['acceleration_source'])
-        self._diff = FilteredDifferentiator(len(self._names), p['filter_time_constant'])
-        self._tolerances = (p['plan_position_tolerance'], p['plan_velocity_tolerance'])
+        self._input.configure(p)
         self._plan_cache = None
         if self._plan_raw is not None:
             self._on_plan(self._plan_raw)
 
     def _on_joint_state(self, raw):
-        try:
-            msg = self._read(raw)
-        except ValueError:
-            return self._reject('malformed message')
-        try:
-            q, qd_used, qdd = stream_sample(msg, self._order, self._source, self._diff,
-                                            self._plan)
-        except Rejected as exc:
-            return self._reject(str(exc))
+        sample = self._input.sample(raw, self._plan)
+        if sample is None:
+            return
+        msg, q, qd_used, qdd = sample
         tau = self._torques(q, qd_used, qdd)
         self._torque_pub.publish(self._write(msg.header, q, qd_used, tau))
 
@@ -101,10 +91,9 @@ class DynamicsNode(Node):
             self._plan_pub.publish(restamped(torque_raw, sec, nanosec))
             return
         msg = deserialize_message(raw, JointTrajectory)
-        try:
-            plan = plan_of_message(msg, self._order, self._tolerances, stamp)
-        except Rejected as exc:
-            return self._reject(str(exc))
+        plan = self._input.plan_of(msg, stamp)
+        if plan is None:
+            return
         self._plan = plan
         tau = rnea_robot(self._model, plan.positions, plan.velocities, plan.accelerations,
                          gravity=self._gravity, legs=self._legs)

@@ -5,18 +5,25 @@ A /joint_states sample gives q [rad] and optionally qd [rad/s] of the 12 suite j
 order (:class:`JointOrder` maps them to the suite order); its acceleration qdd [rad/s^2] comes from
 the plan it matches or from the filtered finite difference, per :class:`AccelerationSource`
 (:func:`sample_motion`); :class:`LegTorques` gives the torques. A message that cannot be used
-raises :class:`Rejected`, whose text is the kind of problem the node counts and logs.
+raises :class:`Rejected`, whose text is the kind of problem the node counts and logs
+(:class:`RejectLog`). :class:`StreamInput` is the input side the torque and balance nodes share.
 """
 
+import collections
 import enum
 import math
+import time
 
+from hubo_common.cdr import JointStateReader
 from hubo_common.params import DOUBLE, DOUBLE_ARRAY, ParamSpec, STRING
 from hubo_common.timing import duration_to_seconds
 from hubo_description import registry
+from hubo_description.errors import PlanError
 import numpy as np
 
+from .differentiation import FilteredDifferentiator
 from .leg_dynamics import N_LINKS
+from .plan import Plan
 
 
 class AccelerationSource(enum.Enum):
@@ -186,8 +193,6 @@ class RejectLog:
 
     def __init__(self, log, period=5.0, clock=None):
         """Log with ``log``, each kind at most every ``period`` [s] of ``clock``."""
-        import collections
-        import time
         self.counts = collections.Counter()
         self._log, self._period = log, float(period)
         self._clock = clock or time.monotonic
@@ -202,16 +207,55 @@ class RejectLog:
             self._log(f'skipped message: {kind} ({self.counts[kind]} so far)')
 
 
-def stream_sample(fields, order, source, differentiator, plan):
+class StreamInput:
     """
-    Return (q, qd, qdd) in suite order of a read JointState (``JointStateFields``).
+    A node's input side: /joint_states samples in suite order with their acceleration, plans.
 
-    ``order``: the node's :class:`JointOrder`; the rest as :func:`sample_motion`. Rejected for a
-    message that cannot be used.
+    What the torque node and the balance node share: the joint order, the reader of serialized
+    JointStates, the acceleration source and its differentiator and the plan match tolerances
+    (from the node's parameter values, :data:`SPECS`, via :meth:`configure`). A message that
+    cannot be used goes to ``reject(kind)`` (a :class:`RejectLog`).
     """
-    q, qd = joint_arrays(order(fields.names), fields.position, fields.velocity)
-    qd_used, qdd = sample_motion(source, differentiator, plan, fields.stamp, q, qd)
-    return q, qd_used, qdd
+
+    def __init__(self, joint_names, reject):
+        """Read the suite joints ``joint_names`` (suite order); skipped messages to ``reject``."""
+        self.order = JointOrder(joint_names)
+        self.read = JointStateReader()
+        self.reject = reject
+
+    def configure(self, values):
+        """Take the parameter values (dict) of ``acceleration_source`` and the tolerances."""
+        self.source = AccelerationSource(values['acceleration_source'])
+        self.differentiator = FilteredDifferentiator(len(self.order.names),
+                                                     values['filter_time_constant'])
+        self.tolerances = (values['plan_position_tolerance'], values['plan_velocity_tolerance'])
+
+    def sample(self, raw, plan):
+        """
+        Return (fields, q, qd, qdd) of a serialized JointState, or None (rejected and counted).
+
+        ``fields``: its :class:`hubo_common.cdr.JointStateFields`; q, qd, qdd (12,) in suite
+        order, qdd from ``plan`` (hubo_dynamics.plan.Plan or None) or the finite difference
+        (:func:`sample_motion`).
+        """
+        try:
+            fields = self.read(raw)
+        except ValueError:
+            return self.reject('malformed message')
+        try:
+            q, qd = joint_arrays(self.order(fields.names), fields.position, fields.velocity)
+            qd_used, qdd = sample_motion(self.source, self.differentiator, plan, fields.stamp, q,
+                                         qd)
+        except Rejected as exc:
+            return self.reject(str(exc))
+        return fields, q, qd_used, qdd
+
+    def plan_of(self, msg, stamp):
+        """Return the Plan of a JointTrajectory message (:func:`plan_of_message`) or None."""
+        try:
+            return plan_of_message(msg, self.order, self.tolerances, stamp)
+        except Rejected as exc:
+            return self.reject(str(exc))
 
 
 def plan_of_message(msg, order, tolerances, stamp):
@@ -222,8 +266,6 @@ def plan_of_message(msg, order, tolerances, stamp):
     [rad/s]) of the sample match; ``stamp`` [s]: the plan's header stamp (0: unknown). Rejected
     (text ``plan: ...``) for unknown joints, ragged arrays, NaN or times that do not increase.
     """
-    from hubo_description.errors import PlanError
-    from .plan import Plan
     try:
         columns = order(msg.joint_names)
     except Rejected as exc:

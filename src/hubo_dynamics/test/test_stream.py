@@ -108,3 +108,22 @@ def test_plan_of_message_rejects_what_a_node_cannot_use():
         with pytest.raises(stream.Rejected) as err:
             stream.plan_of_message(msg, order, (1e-5, 1e-4), 0.0)
         assert str(err.value).startswith(kind), str(err.value)
+
+
+def test_stream_input_counts_what_it_cannot_use_and_reads_the_rest():
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+    names = list(load_model().joint_names)
+    kinds = []
+    source = stream.StreamInput(names, kinds.append)
+    source.configure(defaults(stream.SPECS))
+    assert source.sample(b'\x00\x01', None) is None
+    bad = serialize_message(JointState(name=names[:3], position=[0.0] * 3))
+    assert source.sample(bad, None) is None
+    assert kinds == ['malformed message', 'missing or duplicate joints']
+    good = JointState(name=names[::-1], position=[float(k) for k in range(12)][::-1])
+    fields, q, qd, qdd = source.sample(serialize_message(good), None)
+    assert q.tolist() == [float(k) for k in range(12)] and qd.shape == qdd.shape == (12,)
+    from trajectory_msgs.msg import JointTrajectory
+    assert source.plan_of(JointTrajectory(joint_names=names[:11] + ['x']), 0.0) is None
+    assert kinds[-1] == 'plan: unknown joint names'
